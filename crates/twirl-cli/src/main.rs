@@ -1,0 +1,3 @@
+//! The `twirl` command line.
+
+fn main() {}
