@@ -4,4 +4,8 @@
 #![deny(missing_docs)]
 
 pub mod angle;
+pub mod contact;
+pub mod finger;
+pub mod spherical;
+pub mod statics;
 pub mod trig;

@@ -2,3 +2,10 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
+
+pub mod force_servo;
+pub mod gait;
+#[cfg(feature = "std")]
+pub mod runner;
+pub mod scheduler;
+pub mod tendon;

@@ -1,0 +1,1 @@
+//! Finger kinematics, the hand geometry and the Jacobian transpose (eq 20).

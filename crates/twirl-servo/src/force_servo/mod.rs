@@ -1,0 +1,1 @@
+//! The three-finger spherical force servo (eqs 14-20).

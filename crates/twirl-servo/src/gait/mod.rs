@@ -1,0 +1,1 @@
+//! The twirling gait (Figures 2-4 and 3-3).

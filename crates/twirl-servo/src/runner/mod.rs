@@ -1,0 +1,1 @@
+//! The host runner: a real-time loop on a thread (std only).

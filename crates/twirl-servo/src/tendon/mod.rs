@@ -1,0 +1,1 @@
+//! The tendon layer: n+1 tendons per finger and the tension PD servo.
