@@ -3,6 +3,10 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+// Tests use std's collections and formatting; the library itself stays core-only.
+#[cfg(test)]
+extern crate std;
+
 pub mod force_servo;
 pub mod gait;
 #[cfg(feature = "std")]
