@@ -1,0 +1,122 @@
+//! The spherical frame: where its origin sits, how it is turned, and its
+//! local axes at the fingertip (K_s, eq 18).
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+use super::error::check_finite;
+use super::{SphericalCoords, SphericalError};
+
+/// Eq. 18: K_s, the transformation from spherical (r, theta, phi)
+/// components to Cartesian ones in the frame's axes:
+///
+/// ```text
+/// | sin phi cos theta   -sin theta   cos theta cos phi |
+/// | sin phi sin theta    cos theta   sin theta cos phi |
+/// | cos phi              0           -sin phi          |
+/// ```
+///
+/// Its columns are the unit vectors along r (toward the origin), along
+/// increasing theta and along increasing phi. K_s is orthonormal and, in
+/// that column order, left-handed: det K_s = -1. Built from the sines and
+/// cosines the coordinates carry, with no trigonometric call.
+pub fn spherical_to_cartesian(coords: &SphericalCoords) -> Matrix3<f32> {
+    let (st, ct) = (coords.sin_theta(), coords.cos_theta());
+    let (sp, cp) = (coords.sin_phi(), coords.cos_phi());
+    Matrix3::new(sp * ct, -st, ct * cp, sp * st, ct, st * cp, cp, 0.0, -sp)
+}
+
+/// Where the spherical coordinate system sits and how it is turned.
+///
+/// The paper moves the origin with the fingers ("can even be attached to a
+/// moving finger") and notes that a change of orientation turns twirling
+/// into pitching. `orientation` maps world vectors into the frame's axes
+/// (`v_frame = orientation * v_world`); the frame's polar axis (phi = 0)
+/// is its z axis. The identity puts the polar axis on world z, the bar's
+/// axis, so twirling runs at phi = 90 degrees, far from the pole.
+///
+/// ```
+/// use core::f32::consts::FRAC_PI_2;
+/// use nalgebra::{Rotation3, Vector3};
+/// use twirl_core::spherical::SphericalFrame;
+///
+/// // Pitching about world x: put the polar axis on world x.
+/// let pitch = SphericalFrame::at(Vector3::zeros())
+///     .with_orientation(Rotation3::from_axis_angle(&Vector3::y_axis(), -FRAC_PI_2));
+/// let polar_in_frame = pitch.to_frame(&Vector3::x());
+/// assert!((polar_in_frame - Vector3::z()).norm() < 1e-6);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphericalFrame {
+    /// The origin's position in the world, m.
+    pub origin: Vector3<f32>,
+    /// World to frame rotation.
+    pub orientation: Rotation3<f32>,
+    /// The origin's world velocity (m/s), when damping should act on the
+    /// fingertip's velocity relative to a moving origin. `None` follows
+    /// eq 19 as printed: damping on the fingertip's own velocity.
+    pub origin_velocity: Option<Vector3<f32>>,
+}
+
+impl SphericalFrame {
+    /// A frame at `origin` (m) with the world's axes, damping on the
+    /// fingertip's own velocity (eq 19 as printed).
+    pub fn at(origin: Vector3<f32>) -> Self {
+        Self {
+            origin,
+            orientation: Rotation3::identity(),
+            origin_velocity: None,
+        }
+    }
+
+    /// The same frame turned by `orientation` (world to frame).
+    pub fn with_orientation(self, orientation: Rotation3<f32>) -> Self {
+        Self {
+            orientation,
+            ..self
+        }
+    }
+
+    /// The same frame with damping on the velocity relative to an origin
+    /// moving at `velocity` (m/s, world).
+    pub fn moving_at(self, velocity: Vector3<f32>) -> Self {
+        Self {
+            origin_velocity: Some(velocity),
+            ..self
+        }
+    }
+
+    /// A world vector in the frame's axes.
+    pub fn to_frame(&self, world: &Vector3<f32>) -> Vector3<f32> {
+        self.orientation * world
+    }
+
+    /// A vector in the frame's axes back in the world's.
+    pub fn to_world(&self, in_frame: &Vector3<f32>) -> Vector3<f32> {
+        self.orientation.inverse_transform_vector(in_frame)
+    }
+
+    /// Checks every field is finite.
+    ///
+    /// # Errors
+    /// [`SphericalError::NotFinite`] naming the first non-finite field.
+    pub fn validate(&self) -> Result<(), SphericalError> {
+        check_finite(&self.origin, ["origin.x", "origin.y", "origin.z"])?;
+        if let Some(v) = &self.origin_velocity {
+            check_finite(
+                v,
+                [
+                    "origin_velocity.x",
+                    "origin_velocity.y",
+                    "origin_velocity.z",
+                ],
+            )?;
+        }
+        match self.orientation.matrix().iter().find(|v| !v.is_finite()) {
+            Some(&value) => Err(SphericalError::NotFinite {
+                field: "orientation",
+                value,
+            }),
+            None => Ok(()),
+        }
+    }
+}
