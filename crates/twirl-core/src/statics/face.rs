@@ -1,0 +1,169 @@
+//! Faces of the polygonal cross-section, and contacts that know where their
+//! face ends.
+//!
+//! A face is an edge of the object's boundary traversed counterclockwise,
+//! so the interior lies on its left: its inward normal is the edge direction
+//! rotated +90 degrees, and the contact tangent `t` (the normal rotated +90
+//! degrees) points from the face's end back to its start.
+
+use nalgebra::Vector2;
+
+use super::planar::{cross, is_finite, length, perp};
+use super::{Contact, StaticsError};
+
+/// The least face length (m).
+pub const MIN_FACE_LENGTH: f32 = 1e-6;
+
+/// A straight face from `start` to `end` (m), interior on its left.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Face {
+    start: Vector2<f32>,
+    end: Vector2<f32>,
+}
+
+impl Face {
+    /// The face from `start` to `end`, in counterclockwise order around the object.
+    ///
+    /// # Errors
+    /// [`StaticsError::FaceNotFinite`], [`StaticsError::FaceTooShort`].
+    pub fn new(start: Vector2<f32>, end: Vector2<f32>) -> Result<Self, StaticsError> {
+        for p in [start, end] {
+            if !is_finite(p) {
+                return Err(StaticsError::FaceNotFinite { point: [p.x, p.y] });
+            }
+        }
+        let len = length(end - start);
+        if !(len >= MIN_FACE_LENGTH) {
+            return Err(StaticsError::FaceTooShort { length: len });
+        }
+        Ok(Self { start, end })
+    }
+
+    /// The face's first end (m).
+    pub fn start(&self) -> Vector2<f32> {
+        self.start
+    }
+
+    /// The face's second end (m).
+    pub fn end(&self) -> Vector2<f32> {
+        self.end
+    }
+
+    /// Its length (m).
+    pub fn length(&self) -> f32 {
+        length(self.end - self.start)
+    }
+
+    /// The unit inward normal: the edge direction rotated +90 degrees.
+    pub fn inward_normal(&self) -> Vector2<f32> {
+        perp((self.end - self.start) / self.length())
+    }
+
+    /// The distance (m) from `point` to the face segment.
+    pub fn distance_to(&self, point: Vector2<f32>) -> f32 {
+        let edge = self.end - self.start;
+        let along = ((point - self.start).dot(&edge) / edge.norm_squared()).clamp(0.0, 1.0);
+        length(point - (self.start + along * edge))
+    }
+
+    /// A contact with friction `mu` at `point`, which must lie within
+    /// `tolerance` (m) of the face; it is projected onto the face.
+    ///
+    /// # Errors
+    /// [`StaticsError::PositionNotFinite`], [`StaticsError::ContactOffFace`],
+    /// and the friction errors of [`Contact::new`].
+    pub fn contact(&self, point: Vector2<f32>, mu: f32, tolerance: f32) -> Result<FaceContact, StaticsError> {
+        if !is_finite(point) {
+            return Err(StaticsError::PositionNotFinite {
+                position: [point.x, point.y],
+            });
+        }
+        let distance = self.distance_to(point);
+        if !(distance <= tolerance) {
+            return Err(StaticsError::ContactOffFace {
+                point: [point.x, point.y],
+                distance,
+            });
+        }
+        let edge = self.end - self.start;
+        let along = ((point - self.start).dot(&edge) / edge.norm_squared()).clamp(0.0, 1.0);
+        let contact = Contact::new(self.start + along * edge, self.inward_normal(), mu)?;
+        Ok(FaceContact {
+            contact,
+            face: *self,
+        })
+    }
+}
+
+/// A contact together with the face it lies on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceContact {
+    contact: Contact,
+    face: Face,
+}
+
+impl FaceContact {
+    /// A contact with friction `mu` at `point` on the face of the convex,
+    /// counterclockwise, simple polygon `vertices` (m) nearest to it; `point` must
+    /// lie within `tolerance` (m) of that face.
+    ///
+    /// # Errors
+    /// [`StaticsError::PolygonInvalid`] for fewer than 3 vertices, a
+    /// non-finite vertex or a clockwise or degenerate polygon, and the
+    /// errors of [`Face::new`] and [`Face::contact`].
+    pub fn on_polygon(
+        vertices: &[Vector2<f32>],
+        point: Vector2<f32>,
+        mu: f32,
+        tolerance: f32,
+    ) -> Result<Self, StaticsError> {
+        let area = signed_area(vertices);
+        if vertices.len() < 3 || !(area > 0.0) || !vertices.iter().all(|v| is_finite(*v)) {
+            return Err(StaticsError::PolygonInvalid {
+                vertices: vertices.len(),
+                area,
+            });
+        }
+        let mut nearest: Option<(f32, Face)> = None;
+        let count = vertices.len();
+        for (i, &start) in vertices.iter().enumerate() {
+            let Some(&end) = vertices.get((i + 1) % count) else {
+                continue;
+            };
+            let face = Face::new(start, end)?;
+            let distance = face.distance_to(point);
+            if nearest.is_none_or(|(best, _)| distance < best) {
+                nearest = Some((distance, face));
+            }
+        }
+        match nearest {
+            Some((_, face)) => face.contact(point, mu, tolerance),
+            None => Err(StaticsError::PolygonInvalid {
+                vertices: vertices.len(),
+                area,
+            }),
+        }
+    }
+
+    /// The point contact.
+    pub fn contact(&self) -> &Contact {
+        &self.contact
+    }
+
+    /// The face it lies on.
+    pub fn face(&self) -> &Face {
+        &self.face
+    }
+}
+
+/// The shoelace area (m^2), positive for counterclockwise vertices.
+fn signed_area(vertices: &[Vector2<f32>]) -> f32 {
+    let n = vertices.len();
+    let mut twice = 0.0;
+    for (i, &a) in vertices.iter().enumerate() {
+        if let Some(&b) = vertices.get((i + 1) % n.max(1)) {
+            twice += cross(a, b);
+        }
+    }
+    0.5 * twice
+}
