@@ -302,12 +302,23 @@ fn refuses_degenerate_and_non_finite_inputs() {
     let p = Vector2::zeros();
     assert_eq!(
         Contact::new(p, Vector2::new(0.0, 0.998), 0.4),
-        Err(StaticsError::NormalNotUnit { normal: [0.0, 0.998] })
+        Err(StaticsError::NormalNotUnit {
+            normal: [0.0, 0.998]
+        })
     );
     assert!(Contact::new(p, Vector2::new(0.0, 0.9995), 0.4).is_ok());
-    assert!(matches!(Contact::new(p, Vector2::new(f32::INFINITY, 0.0), 0.4), Err(StaticsError::NormalNotFinite { .. })));
-    assert!(matches!(Contact::new(p, n, f32::NAN), Err(StaticsError::FrictionNotFinite { .. })));
-    assert_eq!(Contact::new(p, n, -0.1), Err(StaticsError::FrictionNegative { mu: -0.1 }));
+    assert!(matches!(
+        Contact::new(p, Vector2::new(f32::INFINITY, 0.0), 0.4),
+        Err(StaticsError::NormalNotFinite { .. })
+    ));
+    assert!(matches!(
+        Contact::new(p, n, f32::NAN),
+        Err(StaticsError::FrictionNotFinite { .. })
+    ));
+    assert_eq!(
+        Contact::new(p, n, -0.1),
+        Err(StaticsError::FrictionNegative { mu: -0.1 })
+    );
     for f1r in [0.0, -1.0, f32::NAN, f32::INFINITY] {
         assert!(matches!(
             solve_grasp(&contacts, &GraspLoad { f1r, ..load }),
@@ -315,7 +326,13 @@ fn refuses_degenerate_and_non_finite_inputs() {
         ));
     }
     assert!(matches!(
-        solve_grasp(&contacts, &GraspLoad { f3: Vector2::new(f32::NAN, 0.0), ..load }),
+        solve_grasp(
+            &contacts,
+            &GraspLoad {
+                f3: Vector2::new(f32::NAN, 0.0),
+                ..load
+            }
+        ),
         Err(StaticsError::DisturbanceNotFinite { .. })
     ));
     // Fingers 1 and 2 0.9 um apart: refused; 1.1 um apart: solved.
@@ -331,15 +348,24 @@ fn refuses_degenerate_and_non_finite_inputs() {
     // Finite but huge: refused as overflow rather than returning inf or NaN.
     let mut far = contacts;
     far[2] = Contact::new(Vector2::new(3e38, 0.0), n, 0.4).unwrap();
-    let r = solve_grasp(&far, &GraspLoad { f1r: 1.0, f3: Vector2::new(0.0, 3e38) });
-    assert!(matches!(r, Err(StaticsError::Overflow { .. })), "{r:?}");
+    let r = solve_grasp(
+        &far,
+        &GraspLoad {
+            f1r: 1.0,
+            f3: Vector2::new(0.0, 3e38),
+        },
+    );
+    assert!(matches!(r, Err(StaticsError::Overflow)), "{r:?}");
 }
 
 #[test]
 fn error_messages_name_the_field_and_value() {
     let p = Vector2::zeros();
     let e = Contact::new(p, Vector2::new(0.0, 1.0), -0.1).unwrap_err();
-    assert_eq!(e.to_string(), "mu = -0.1: friction coefficient must be >= 0");
+    assert_eq!(
+        e.to_string(),
+        "mu = -0.1: friction coefficient must be >= 0"
+    );
     let e = Contact::new(p, Vector2::new(0.0, 0.9), 0.1).unwrap_err();
     assert!(e.to_string().starts_with("normal = [0, 0.9]: "), "{e}");
     let (contacts, load) = issue_example();

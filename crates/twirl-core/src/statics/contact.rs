@@ -36,7 +36,11 @@ impl Contact {
     /// [`StaticsError::PositionNotFinite`], [`StaticsError::NormalNotFinite`],
     /// [`StaticsError::NormalNotUnit`], [`StaticsError::FrictionNotFinite`],
     /// [`StaticsError::FrictionNegative`].
-    pub fn new(position: Vector2<f32>, normal: Vector2<f32>, mu: f32) -> Result<Self, StaticsError> {
+    pub fn new(
+        position: Vector2<f32>,
+        normal: Vector2<f32>,
+        mu: f32,
+    ) -> Result<Self, StaticsError> {
         if !is_finite(position) {
             return Err(StaticsError::PositionNotFinite {
                 position: [position.x, position.y],
@@ -196,11 +200,23 @@ mod tests {
 
     #[test]
     fn classification_at_the_edges() {
-        assert_eq!(ContactState::classify(0.0, 0.0, 1.0), ContactState::Separates);
-        assert_eq!(ContactState::classify(-1.0, 0.0, 1.0), ContactState::Separates);
-        assert_eq!(ContactState::classify(f32::NAN, 0.0, 1.0), ContactState::Separates);
+        assert_eq!(
+            ContactState::classify(0.0, 0.0, 1.0),
+            ContactState::Separates
+        );
+        assert_eq!(
+            ContactState::classify(-1.0, 0.0, 1.0),
+            ContactState::Separates
+        );
+        assert_eq!(
+            ContactState::classify(f32::NAN, 0.0, 1.0),
+            ContactState::Separates
+        );
         assert_eq!(ContactState::classify(1.0, 0.5, 0.5), ContactState::Sticks);
-        assert_eq!(ContactState::classify(1.0, -0.5001, 0.5), ContactState::Slips);
+        assert_eq!(
+            ContactState::classify(1.0, -0.5001, 0.5),
+            ContactState::Slips
+        );
         assert_eq!(ContactState::classify(1.0, 0.0, 0.0), ContactState::Sticks);
     }
 

@@ -72,7 +72,12 @@ impl Face {
     /// # Errors
     /// [`StaticsError::PositionNotFinite`], [`StaticsError::ContactOffFace`],
     /// and the friction errors of [`Contact::new`].
-    pub fn contact(&self, point: Vector2<f32>, mu: f32, tolerance: f32) -> Result<FaceContact, StaticsError> {
+    pub fn contact(
+        &self,
+        point: Vector2<f32>,
+        mu: f32,
+        tolerance: f32,
+    ) -> Result<FaceContact, StaticsError> {
         if !is_finite(point) {
             return Err(StaticsError::PositionNotFinite {
                 position: [point.x, point.y],

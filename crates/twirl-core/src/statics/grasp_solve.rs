@@ -40,7 +40,10 @@ pub const MIN_FINGER_SEPARATION: f32 = 1e-6;
 /// assert!(!s.in_equilibrium());
 /// # Ok::<(), twirl_core::statics::StaticsError>(())
 /// ```
-pub fn solve_grasp(contacts: &[Contact; 3], load: &GraspLoad) -> Result<GraspSolution, StaticsError> {
+pub fn solve_grasp(
+    contacts: &[Contact; 3],
+    load: &GraspLoad,
+) -> Result<GraspSolution, StaticsError> {
     load.validate()?;
     let [c1, c2, c3] = contacts;
     let (p1, p2, p3) = (c1.position(), c2.position(), c3.position());
@@ -81,11 +84,7 @@ pub fn solve_grasp(contacts: &[Contact; 3], load: &GraspLoad) -> Result<GraspSol
         return Err(StaticsError::Overflow);
     }
     Ok(GraspSolution {
-        fingers: [
-            resolve(c1, f1)?,
-            resolve(c2, f2)?,
-            resolve(c3, load.f3)?,
-        ],
+        fingers: [resolve(c1, f1)?, resolve(c2, f2)?, resolve(c3, load.f3)?],
         f1_theta,
     })
 }

@@ -37,6 +37,9 @@
 //! # Ok::<(), twirl_core::statics::StaticsError>(())
 //! ```
 
+// `!(x > 0.0)` is deliberate throughout: it refuses NaN along with the rest.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod closed_form;
 mod contact;
 mod error;
@@ -49,7 +52,9 @@ mod sweep;
 mod two_finger;
 
 pub use closed_form::PolarGrasp;
-pub use contact::{Contact, ContactState, NORMAL_TOLERANCE, SLIP_RELATIVE_TOLERANCE, SlideDirection};
+pub use contact::{
+    Contact, ContactState, NORMAL_TOLERANCE, SLIP_RELATIVE_TOLERANCE, SlideDirection,
+};
 pub use error::StaticsError;
 pub use face::{Face, FaceContact, MIN_FACE_LENGTH};
 pub use grasp::{Finger, FingerForce, GraspLoad, GraspSolution};

@@ -269,7 +269,11 @@ impl SlipRotationModel {
     }
 
     /// Bisects between `outside` (some finger breaks) and `inside` (all stick).
-    fn refine(&self, mut outside: f32, mut inside: RotatedGrasp) -> Result<RotatedGrasp, SlipRotationError> {
+    fn refine(
+        &self,
+        mut outside: f32,
+        mut inside: RotatedGrasp,
+    ) -> Result<RotatedGrasp, SlipRotationError> {
         for _ in 0..40 {
             let mid = 0.5 * (outside + inside.beta);
             if mid == outside || mid == inside.beta {
@@ -313,6 +317,9 @@ fn check_model(here: &RotatedGrasp) -> Result<(), SlipRotationError> {
 ///
 /// # Errors
 /// Those of both.
-pub fn predict_slip_rotation(grasp: &[FaceContact; 3], load: &GraspLoad) -> Result<RotatedGrasp, SlipRotationError> {
+pub fn predict_slip_rotation(
+    grasp: &[FaceContact; 3],
+    load: &GraspLoad,
+) -> Result<RotatedGrasp, SlipRotationError> {
     SlipRotationModel::new(grasp, load)?.predict()
 }

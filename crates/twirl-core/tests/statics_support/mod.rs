@@ -14,12 +14,25 @@ pub fn any_contact() -> impl Strategy<Value = Contact> {
 
 /// Three arbitrary contacts with fingers 1 and 2 at least 1 mm apart, and a load.
 pub fn any_grasp() -> impl Strategy<Value = ([Contact; 3], GraspLoad)> {
-    (any_contact(), any_contact(), any_contact(), 0.05f32..10.0, -5.0f32..5.0, -5.0f32..5.0)
+    (
+        any_contact(),
+        any_contact(),
+        any_contact(),
+        0.05f32..10.0,
+        -5.0f32..5.0,
+        -5.0f32..5.0,
+    )
         .prop_filter("fingers 1 and 2 apart", |(c1, c2, ..)| {
             (c1.position() - c2.position()).norm() > 1e-3
         })
         .prop_map(|(c1, c2, c3, f1r, x, y)| {
-            ([c1, c2, c3], GraspLoad { f1r, f3: Vector2::new(x, y) })
+            (
+                [c1, c2, c3],
+                GraspLoad {
+                    f1r,
+                    f3: Vector2::new(x, y),
+                },
+            )
         })
 }
 
@@ -42,7 +55,11 @@ pub struct Bar {
 
 impl Bar {
     pub fn bottom(&self) -> Face {
-        Face::new(Vector2::new(-self.length / 2.0, 0.0), Vector2::new(self.length / 2.0, 0.0)).unwrap()
+        Face::new(
+            Vector2::new(-self.length / 2.0, 0.0),
+            Vector2::new(self.length / 2.0, 0.0),
+        )
+        .unwrap()
     }
     pub fn top(&self) -> Face {
         Face::new(
@@ -53,14 +70,27 @@ impl Bar {
     }
     pub fn polygon(&self) -> [Vector2<f32>; 4] {
         let (h, w) = (self.length / 2.0, self.width);
-        [Vector2::new(-h, 0.0), Vector2::new(h, 0.0), Vector2::new(h, w), Vector2::new(-h, w)]
+        [
+            Vector2::new(-h, 0.0),
+            Vector2::new(h, 0.0),
+            Vector2::new(h, w),
+            Vector2::new(-h, w),
+        ]
     }
     /// Finger 1 on top at x1, finger 2 below at x2, finger 3 at x3 on `side`.
     pub fn grasp(&self, x1: f32, x2: f32, x3: f32, side: Side, mu: f32) -> [FaceContact; 3] {
         let top = self.top();
         let bottom = self.bottom();
-        let f3_face = if side == Side::WithFinger1 { top } else { bottom };
-        let y3 = if side == Side::WithFinger1 { self.width } else { 0.0 };
+        let f3_face = if side == Side::WithFinger1 {
+            top
+        } else {
+            bottom
+        };
+        let y3 = if side == Side::WithFinger1 {
+            self.width
+        } else {
+            0.0
+        };
         [
             top.contact(Vector2::new(x1, self.width), mu, 1e-6).unwrap(),
             bottom.contact(Vector2::new(x2, 0.0), mu, 1e-6).unwrap(),
