@@ -1,3 +1,41 @@
 //! The `twirl` command line.
+//!
+//! Each subcommand lives in `commands/`; every failure comes back as a
+//! [`error::CliError`], printed as one line on stderr with its exit code.
 
-fn main() {}
+mod commands;
+mod error;
+mod grasp_file;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Twirl: Fearing's force strategy for re-orienting a grasped bar, in Rust.
+#[derive(Debug, Parser)]
+#[command(name = "twirl", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Evaluate one planar three-finger grasp (section 2, eqs 1-12): each
+    /// finger's force, force angle, friction angle and whether it sticks.
+    Statics(commands::statics::StaticsArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Statics(args) => commands::statics::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.exit_code()
+        }
+    }
+}

@@ -1,0 +1,145 @@
+//! `twirl statics --grasp FILE [--json]`: one planar grasp, evaluated.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+use twirl_core::statics::{ContactState, FingerForce, GraspSolution, SlideDirection, solve_grasp};
+
+use crate::error::CliError;
+use crate::grasp_file;
+
+/// Arguments of `twirl statics`.
+#[derive(Debug, Args)]
+pub struct StaticsArgs {
+    /// The grasp, a TOML file: three [[contact]] tables (position in m, unit
+    /// inward normal, mu) in the order finger 1, 2, 3, and a [load] table
+    /// (f1r in N, finger 1's push toward finger 2; f3 = [x, y] in N, finger
+    /// 3's force). See examples/grasp.toml.
+    #[arg(long, value_name = "FILE")]
+    pub grasp: PathBuf,
+    /// Print one JSON object on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Reads the grasp, solves it and prints the report.
+pub fn run(args: &StaticsArgs) -> Result<(), CliError> {
+    let name = args.grasp.display().to_string();
+    let text = std::fs::read_to_string(&args.grasp)
+        .map_err(|e| CliError::BadInput(format!("{name}: cannot read the file: {e}")))?;
+    let grasp = grasp_file::parse(&text).map_err(|m| CliError::BadInput(format!("{name}: {m}")))?;
+    let solution = solve_grasp(&grasp.contacts, &grasp.load)
+        .map_err(|e| CliError::BadInput(format!("{name}: {e}")))?;
+    let out = if args.json {
+        json(&solution)?
+    } else {
+        table(&name, &solution)
+    };
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(|e| CliError::Failed(format!("writing stdout: {e}")))
+}
+
+/// One finger in the JSON report.
+#[derive(Serialize)]
+struct FingerReport {
+    finger: u8,
+    /// N, on the object.
+    force: [f32; 2],
+    /// N, along the inward normal.
+    normal: f32,
+    /// N, along t = n rotated +90 degrees.
+    tangential: f32,
+    force_angle_deg: f32,
+    friction_angle_deg: f32,
+    state: &'static str,
+    /// "+t" or "-t": how the object slides relative to a slipping finger.
+    slide: Option<&'static str>,
+}
+
+/// The JSON report.
+#[derive(Serialize)]
+struct Report {
+    fingers: Vec<FingerReport>,
+    in_equilibrium: bool,
+    breaking_fingers: Vec<u8>,
+    /// N, eq 8's reaction at finger 1 along theta_1 (r_1 from finger 2 to finger 1, turned +90 degrees).
+    f1_theta: f32,
+}
+
+fn slide_word(slide: Option<SlideDirection>) -> Option<&'static str> {
+    slide.map(|s| match s {
+        SlideDirection::PositiveTangent => "+t",
+        SlideDirection::NegativeTangent => "-t",
+    })
+}
+
+fn json(s: &GraspSolution) -> Result<String, CliError> {
+    let report = Report {
+        fingers: s
+            .fingers
+            .iter()
+            .zip(1u8..)
+            .map(|(f, finger)| FingerReport {
+                finger,
+                force: [f.force.x, f.force.y],
+                normal: f.normal,
+                tangential: f.tangential,
+                force_angle_deg: f.force_angle.to_degrees(),
+                friction_angle_deg: f.friction_angle.to_degrees(),
+                state: f.state.as_str(),
+                slide: slide_word(f.slide),
+            })
+            .collect(),
+        in_equilibrium: s.in_equilibrium(),
+        breaking_fingers: s.breaking_fingers().map(|f| f.number()).collect(),
+        f1_theta: s.f1_theta,
+    };
+    serde_json::to_string(&report)
+        .map(|mut text| {
+            text.push('\n');
+            text
+        })
+        .map_err(|e| CliError::Failed(format!("writing JSON: {e}")))
+}
+
+fn state_text(f: &FingerForce) -> String {
+    match slide_word(f.slide) {
+        Some(dir) if f.state == ContactState::Slips => format!("slips (object slides {dir})"),
+        _ => f.state.as_str().to_string(),
+    }
+}
+
+fn table(name: &str, s: &GraspSolution) -> String {
+    let mut out = String::new();
+    let verdict = if s.in_equilibrium() {
+        "in equilibrium: every finger sticks".to_string()
+    } else {
+        let breaking: Vec<String> = s
+            .breaking_fingers()
+            .map(|f| format!("finger {} {}", f.number(), s.finger(f).state.as_str()))
+            .collect();
+        format!("not in equilibrium: {}", breaking.join(", "))
+    };
+    out.push_str(&format!("grasp {name}: {verdict}\n\n"));
+    out.push_str(
+        "finger  force (N)          F.n (N)  F.t (N)  force angle  friction angle  state\n",
+    );
+    for (f, finger) in s.fingers.iter().zip(1..) {
+        let force = format!("({:.2}, {:.2})", f.force.x, f.force.y);
+        out.push_str(&format!(
+            "{finger:>6}  {force:<17} {:>8.3} {:>8.3}  {:>7.1} deg  {:>10.1} deg  {}\n",
+            f.normal,
+            f.tangential,
+            f.force_angle.to_degrees(),
+            f.friction_angle.to_degrees(),
+            state_text(f)
+        ));
+    }
+    out.push_str("\nForces on the object; n is the inward normal, t = n turned +90 degrees.\n");
+    out
+}
