@@ -24,6 +24,20 @@ pub(crate) fn rotation_about(a: &Vector3<f32>, s: f32, c: f32) -> Matrix3<f32> {
     )
 }
 
+/// Jacobian of a point fixed on the distal link: column i is `axes[i] x
+/// (point - positions[i])`.
+pub(crate) fn point_jacobian(
+    axes: &[Vector3<f32>; 3],
+    positions: &[Vector3<f32>; 3],
+    point: &Vector3<f32>,
+) -> Matrix3<f32> {
+    Matrix3::from_columns(&[
+        axes[0].cross(&(point - positions[0])),
+        axes[1].cross(&(point - positions[1])),
+        axes[2].cross(&(point - positions[2])),
+    ])
+}
+
 /// Everything the servo needs from one posture, computed together.
 ///
 /// All vectors are in world coordinates.
@@ -85,11 +99,7 @@ impl FingerGeometry {
             position += rotation * joint.link;
         }
         let tip = position;
-        let jacobian = Matrix3::from_columns(&[
-            joint_axes[0].cross(&(tip - joint_positions[0])),
-            joint_axes[1].cross(&(tip - joint_positions[1])),
-            joint_axes[2].cross(&(tip - joint_positions[2])),
-        ]);
+        let jacobian = point_jacobian(&joint_axes, &joint_positions, &tip);
         let distal = tip - joint_positions[2];
         let pad = joint_axes[2].cross(&distal);
         let k = FingerKinematics {

@@ -49,3 +49,5 @@ pub use hand::{HandGeometry, HandGeometryError, PlanarHandLayout, StanfordJplHan
 pub use inverse::ElbowBranch;
 pub use kinematics::{FingerKinematics, joint_torques};
 pub use layout::{PlanarDimensions, StanfordJplDimensions};
+
+pub(crate) use kinematics::point_jacobian;
