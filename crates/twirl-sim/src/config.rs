@@ -1,0 +1,417 @@
+//! The simulator's configuration: plain serde structs with defaults, checked
+//! by [`SimConfig::validate`] before anything is simulated.
+//!
+//! Every length is in metres, masses in kilograms, times in seconds; the
+//! unit is in each field's name. A configuration file may give any subset
+//! of fields: the rest take their defaults (`#[serde(default)]`), and an
+//! unknown field is an error rather than silently ignored.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::bar_section::{BarSection, BarShape};
+use crate::config_error::{ConfigError, finite, non_negative, positive};
+
+/// Planar or full 3D simulation (the CLI's `--mode planar|3d`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Mode {
+    /// The bar is held to the twirling plane: it translates in x-y and
+    /// turns about z only.
+    #[default]
+    #[serde(rename = "planar")]
+    Planar,
+    /// The bar is free in space: yaw out of the twirling plane can happen.
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Mode::Planar => "planar",
+            Mode::ThreeD => "3d",
+        })
+    }
+}
+
+impl FromStr for Mode {
+    type Err = ConfigError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "planar" => Ok(Mode::Planar),
+            "3d" => Ok(Mode::ThreeD),
+            other => Err(ConfigError::new("mode", other, "must be planar or 3d")),
+        }
+    }
+}
+
+/// Which of twirl-core's finger layouts the hand uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HandLayoutKind {
+    /// Three in-plane links per finger, all joint axes along the bar: the
+    /// honest stand-in that can sweep round the bar in the plane
+    /// (FACTS.md, third spike). Its fingertip is a capsule lying along the
+    /// bar at the end of the distal link.
+    #[default]
+    Planar,
+    /// The Stanford/JPL finger (joint 1 across joints 2 and 3, which are
+    /// parallel), the distal link itself lying along the bar.
+    StanfordJpl,
+}
+
+/// The bar.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BarConfig {
+    /// Cross-section.
+    pub shape: BarShape,
+    /// Length along the twirl axis, m.
+    pub length_m: f32,
+    /// Mass, kg.
+    pub mass_kg: f32,
+}
+
+impl Default for BarConfig {
+    fn default() -> Self {
+        Self {
+            shape: BarShape::default(),
+            length_m: 0.1,
+            // A 4 cm x 10 cm aluminium hexagon would weigh 0.37 kg; gravity
+            // is off by default and the fingers push with about 1 N, so a
+            // light (hollow) bar keeps the dynamic forces small, as the
+            // paper's quasi-static analysis assumes.
+            mass_kg: 0.05,
+        }
+    }
+}
+
+/// Where one fingertip first touches the bar.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactPlacement {
+    /// Face index (counter-clockwise, see [`BarSection`]).
+    pub face: usize,
+    /// Offset from the face's midpoint along the face (counter-clockwise
+    /// positive), m.
+    pub along_m: f32,
+    /// Height along the bar's axis, m.
+    pub z_m: f32,
+}
+
+impl Default for ContactPlacement {
+    fn default() -> Self {
+        Self {
+            face: 0,
+            along_m: 0.0,
+            z_m: 0.0,
+        }
+    }
+}
+
+/// The hand.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HandConfig {
+    /// Finger layout.
+    pub layout: HandLayoutKind,
+    /// Coulomb friction coefficient at each finger's contact (thumb
+    /// first).
+    pub friction: [f32; 3],
+    /// r_f, the fingertip cylinder's radius, m.
+    pub fingertip_radius_m: f32,
+    /// Length along the bar of the planar layout's fingertip capsule (its
+    /// line contact), m. The Stanford/JPL layout's line is its distal link.
+    pub fingertip_line_length_m: f32,
+    /// Centre distance of the two fingers sharing a face in the nominal
+    /// grasp, m.
+    pub finger_spacing_m: f32,
+    /// Which way the fingers' elbows bend in the initial posture.
+    pub elbow: crate::hand_setup::Elbow,
+    /// Initial contacts. `None`: the nominal pinch, thumb centred on the
+    /// bottom face (inward normal +y), fingers 2 and 3 at -+spacing/2 on
+    /// the face opposite.
+    pub contacts: Option<[ContactPlacement; 3]>,
+    /// Placement error of each fingertip, added to its nominal contact in
+    /// world coordinates, m.
+    pub placement_offset_m: [[f32; 3]; 3],
+    /// Standard deviation of a seeded random placement error in the
+    /// twirling plane, along each face, m (0: none).
+    pub placement_noise_m: f32,
+    /// Mass of links 1, 2, 3 (the same for every finger), kg.
+    pub link_mass_kg: [f32; 3],
+    /// Viscous damping of every joint, N m s/rad. Set on purpose: rapier's
+    /// default of 0.1 is about 10 N s/m at the fingertip and would swamp
+    /// the servo's own damping.
+    pub joint_damping_nms: f32,
+    /// Reflected motor inertia added to every joint, kg m^2 (MuJoCo's
+    /// armature). It bounds how fast explicit servo damping may act on the
+    /// light distal link.
+    pub joint_armature_kgm2: f32,
+}
+
+impl Default for HandConfig {
+    fn default() -> Self {
+        Self {
+            layout: HandLayoutKind::Planar,
+            friction: [0.5; 3],
+            fingertip_radius_m: 0.005,
+            fingertip_line_length_m: 0.02,
+            finger_spacing_m: 0.012,
+            elbow: crate::hand_setup::Elbow::Auto,
+            contacts: None,
+            placement_offset_m: [[0.0; 3]; 3],
+            placement_noise_m: 0.0,
+            link_mass_kg: [0.03, 0.02, 0.01],
+            joint_damping_nms: 1e-3,
+            joint_armature_kgm2: 1e-5,
+        }
+    }
+}
+
+/// Physics engine settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PhysicsConfig {
+    /// Physics step, s.
+    pub dt_s: f32,
+    /// Gravity, m/s^2 (off by default: the paper assumes finger forces
+    /// dominate).
+    pub gravity_m_s2: [f32; 3],
+    /// Natural frequency of the contact constraint, Hz: its stiffness. At
+    /// rapier's 30 Hz the fingertips sank about 3 mm and the articulated
+    /// gait failed at once; 300 Hz sinks about 0.3 mm (FACTS.md).
+    pub contact_frequency_hz: f32,
+    /// Damping ratio of the contact constraint.
+    pub contact_damping_ratio: f32,
+    /// Solver substeps per physics step.
+    pub solver_iterations: usize,
+    /// rapier's length scale, m: its tolerances (allowed penetration,
+    /// prediction distance) scale with it. 1 cm suits a centimetre scene.
+    pub length_unit_m: f32,
+}
+
+impl Default for PhysicsConfig {
+    fn default() -> Self {
+        Self {
+            dt_s: 1e-3,
+            gravity_m_s2: [0.0; 3],
+            contact_frequency_hz: 300.0,
+            contact_damping_ratio: 1.0,
+            solver_iterations: 4,
+            length_unit_m: 0.01,
+        }
+    }
+}
+
+/// Everything that defines a run: the same configuration gives the same
+/// run, bit for bit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimConfig {
+    /// Planar or 3D.
+    pub mode: Mode,
+    /// The bar.
+    pub bar: BarConfig,
+    /// The hand.
+    pub hand: HandConfig,
+    /// The physics engine.
+    pub physics: PhysicsConfig,
+    /// Seed of the only randomness, [`HandConfig::placement_noise_m`].
+    pub seed: u64,
+}
+
+impl SimConfig {
+    /// The defaults for `mode`: the planar layout in planar mode, the
+    /// Stanford/JPL layout in 3D.
+    pub fn for_mode(mode: Mode) -> Self {
+        let mut config = Self {
+            mode,
+            ..Self::default()
+        };
+        if mode == Mode::ThreeD {
+            config.hand.layout = HandLayoutKind::StanfordJpl;
+        }
+        config
+    }
+
+    /// Checks every field that can be checked without the hand's
+    /// kinematics; [`crate::scene`] adds reachability. Returns the bar's
+    /// section.
+    pub fn validate_fields(&self) -> Result<BarSection, ConfigError> {
+        let section = BarSection::new(&self.bar.shape, "bar.shape")?;
+        positive("bar.length_m", self.bar.length_m)?;
+        positive("bar.mass_kg", self.bar.mass_kg)?;
+
+        let h = &self.hand;
+        for (i, mu) in h.friction.iter().enumerate() {
+            non_negative(&format!("hand.friction[{i}]"), *mu)?;
+        }
+        positive("hand.fingertip_radius_m", h.fingertip_radius_m)?;
+        non_negative("hand.fingertip_line_length_m", h.fingertip_line_length_m)?;
+        non_negative("hand.finger_spacing_m", h.finger_spacing_m)?;
+        non_negative("hand.placement_noise_m", h.placement_noise_m)?;
+        for (i, offset) in h.placement_offset_m.iter().enumerate() {
+            for (c, v) in offset.iter().enumerate() {
+                finite(&format!("hand.placement_offset_m[{i}][{c}]"), *v)?;
+            }
+        }
+        for (i, m) in h.link_mass_kg.iter().enumerate() {
+            positive(&format!("hand.link_mass_kg[{i}]"), *m)?;
+        }
+        non_negative("hand.joint_damping_nms", h.joint_damping_nms)?;
+        non_negative("hand.joint_armature_kgm2", h.joint_armature_kgm2)?;
+        if let Some(contacts) = &h.contacts {
+            for (i, c) in contacts.iter().enumerate() {
+                if c.face >= section.face_count() {
+                    return Err(ConfigError::new(
+                        format!("hand.contacts[{i}].face"),
+                        c.face,
+                        format!("the bar has {} faces", section.face_count()),
+                    ));
+                }
+                let half = 0.5 * section.face(c.face).length;
+                if !(c.along_m.is_finite() && c.along_m.abs() < half) {
+                    return Err(ConfigError::new(
+                        format!("hand.contacts[{i}].along_m"),
+                        c.along_m,
+                        format!("must lie on the face, within +-{half} m of its midpoint"),
+                    ));
+                }
+                finite(&format!("hand.contacts[{i}].z_m"), c.z_m)?;
+            }
+        }
+
+        let p = &self.physics;
+        positive("physics.dt_s", p.dt_s)?;
+        if p.dt_s > 0.01 {
+            return Err(ConfigError::new(
+                "physics.dt_s",
+                p.dt_s,
+                "must be <= 0.01 s for stiff contacts",
+            ));
+        }
+        for (c, g) in p.gravity_m_s2.iter().enumerate() {
+            finite(&format!("physics.gravity_m_s2[{c}]"), *g)?;
+        }
+        positive("physics.contact_frequency_hz", p.contact_frequency_hz)?;
+        non_negative("physics.contact_damping_ratio", p.contact_damping_ratio)?;
+        if p.solver_iterations == 0 {
+            return Err(ConfigError::new(
+                "physics.solver_iterations",
+                0,
+                "must be >= 1",
+            ));
+        }
+        positive("physics.length_unit_m", p.length_unit_m)?;
+        Ok(section)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_round_trip_through_json() {
+        let c = SimConfig::default();
+        c.validate_fields().unwrap();
+        let json = serde_json::to_string(&c).unwrap();
+        let back: SimConfig = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, c);
+        let three_d = SimConfig::for_mode(Mode::ThreeD);
+        assert_eq!(three_d.hand.layout, HandLayoutKind::StanfordJpl);
+        assert_eq!(c.physics.dt_s, 1e-3);
+        assert_eq!(c.hand.friction, [0.5; 3]);
+        assert_eq!(c.physics.gravity_m_s2, [0.0; 3]);
+    }
+
+    #[test]
+    fn partial_files_take_defaults_and_unknown_fields_are_refused() {
+        let c: SimConfig = serde_json::from_str(
+            r#"{"mode":"3d","bar":{"shape":{"kind":"rectangle","width_m":0.03,"height_m":0.02}}}"#,
+        )
+        .unwrap();
+        assert_eq!(c.mode, Mode::ThreeD);
+        assert_eq!(c.bar.mass_kg, BarConfig::default().mass_kg);
+        assert!(serde_json::from_str::<SimConfig>(r#"{"bar":{"mas_kg":1}}"#).is_err());
+    }
+
+    #[test]
+    fn each_bad_field_is_named_with_its_value() {
+        type Edit = fn(&mut SimConfig);
+        let cases: Vec<(Edit, &str)> = vec![
+            (
+                |c| c.bar.mass_kg = -1.0,
+                "bar.mass_kg = -1: must be finite and > 0",
+            ),
+            (
+                |c| c.bar.mass_kg = 0.0,
+                "bar.mass_kg = 0: must be finite and > 0",
+            ),
+            (
+                |c| c.bar.length_m = f32::NAN,
+                "bar.length_m = NaN: must be finite and > 0",
+            ),
+            (
+                |c| c.hand.friction[1] = -0.1,
+                "hand.friction[1] = -0.1: must be finite and >= 0",
+            ),
+            (
+                |c| c.physics.dt_s = 0.0,
+                "physics.dt_s = 0: must be finite and > 0",
+            ),
+            (
+                |c| c.physics.solver_iterations = 0,
+                "physics.solver_iterations = 0: must be >= 1",
+            ),
+            (
+                |c| c.hand.fingertip_radius_m = 0.0,
+                "hand.fingertip_radius_m = 0: must be finite and > 0",
+            ),
+            (
+                |c| c.hand.placement_offset_m[2][0] = f32::INFINITY,
+                "hand.placement_offset_m[2][0] = inf: must be finite",
+            ),
+            (
+                |c| c.physics.gravity_m_s2[2] = f32::NAN,
+                "physics.gravity_m_s2[2] = NaN: must be finite",
+            ),
+        ];
+        for (edit, message) in cases {
+            let mut c = SimConfig::default();
+            edit(&mut c);
+            assert_eq!(c.validate_fields().unwrap_err().to_string(), message);
+        }
+        let mut c = SimConfig::default();
+        c.hand.contacts = Some(
+            [ContactPlacement {
+                face: 6,
+                ..Default::default()
+            }; 3],
+        );
+        let e = c.validate_fields().unwrap_err();
+        assert_eq!(e.field, "hand.contacts[0].face");
+        c.hand.contacts = Some(
+            [ContactPlacement {
+                along_m: 0.02,
+                ..Default::default()
+            }; 3],
+        );
+        assert_eq!(
+            c.validate_fields().unwrap_err().field,
+            "hand.contacts[0].along_m"
+        );
+    }
+
+    #[test]
+    fn mode_parses_from_the_cli_spelling() {
+        assert_eq!("planar".parse::<Mode>().unwrap(), Mode::Planar);
+        assert_eq!("3d".parse::<Mode>().unwrap(), Mode::ThreeD);
+        assert_eq!("3D".parse::<Mode>().unwrap_err().field, "mode");
+        assert_eq!(Mode::ThreeD.to_string(), "3d");
+    }
+}
