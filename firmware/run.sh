@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Builds the Cortex-M4F harness, runs it under QEMU (mps2-an386, -icount
+# shift=0) and checks what it prints:
+# - every "torque" line matches expected.txt (an f64 host evaluation of the
+#   same tick, see README.md) within 1e-5 N m, component by component;
+# - the tick's instruction count is below TICK_BUDGET.
+# Needs qemu-system-arm and the thumbv7em-none-eabihf target.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+# Instructions for one three-finger tick: measured 7,240 (README.md); with
+# libm's sinf/cosf it was 26,520, so a slide back to f64 trig fails here.
+TICK_BUDGET=10000
+TOLERANCE=1e-5
+
+cargo build --release --quiet
+elf="${CARGO_TARGET_DIR:-target}/thumbv7em-none-eabihf/release/twirl-firmware"
+if ! out=$(timeout 120 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic \
+  -semihosting-config enable=on,target=native -icount shift=0 -kernel "$elf"); then
+  printf '%s\n' "$out"
+  echo "FAIL: the firmware failed or QEMU timed out" >&2
+  exit 1
+fi
+printf '%s\n' "$out"
+
+# Same torque lines in the same order, numbers within TOLERANCE.
+if ! paste -d '|' <(grep '^torque' <<<"$out") <(grep '^torque' expected.txt) | awk -F'|' -v tol="$TOLERANCE" '
+  {
+    n = split($1, a, " "); m = split($2, b, " ")
+    if (n != m || a[1] != b[1] || a[2] != b[2]) { print "torque line mismatch: " $1 " vs " $2; bad = 1; next }
+    for (i = 3; i <= n; i++) {
+      d = a[i] - b[i]; if (d < 0) d = -d
+      if (d > tol) { printf "%s %s %s vs expected %s (|diff| %.3g > %s)\n", a[1], a[2], a[i], b[i], d, tol; bad = 1 }
+    }
+    lines++
+  }
+  END { if (lines == 0) { print "no torque lines"; bad = 1 } exit bad }'; then
+  echo "FAIL: torques differ from expected.txt" >&2
+  exit 1
+fi
+if [ "$(grep -c '^torque' <<<"$out")" != "$(grep -c '^torque' expected.txt)" ]; then
+  echo "FAIL: torque line count differs from expected.txt" >&2
+  exit 1
+fi
+
+tick=$(sed -n 's/^instructions tick: \([0-9]*\)$/\1/p' <<<"$out")
+if [ -z "$tick" ] || [ "$tick" -ge "$TICK_BUDGET" ]; then
+  echo "FAIL: tick took ${tick:-?} instructions, budget $TICK_BUDGET" >&2
+  exit 1
+fi
+echo "OK: torques within $TOLERANCE N m of expected.txt; tick $tick instructions (budget $TICK_BUDGET)"
