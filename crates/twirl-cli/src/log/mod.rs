@@ -1,0 +1,60 @@
+//! The run log: an MCAP file that Foxglove opens to show the hand and the bar in 3D and to
+//! plot what the paper plots.
+//!
+//! The simulator hands each kept step to [`LogWriter::write_frame`] as a [`LogFrame`], a
+//! plain snapshot of its own; [`Decimator`] picks the steps. Channels (JSON messages with
+//! JSON Schemas, log time = simulated time):
+//!
+//! | topic | schema | what |
+//! | --- | --- | --- |
+//! | `/scene` | `foxglove.SceneUpdate` | bar prism, finger links, fingertip cylinders, contact points, force arrows, friction cones |
+//! | `/tf` | `foxglove.FrameTransforms` | world to `bar` and to each `finger N tip` |
+//! | `/bar/pose` | `foxglove.PoseInFrame` | the bar's ground-truth pose in `world` |
+//! | `/fingers/joints` | `twirl.FingerJoints` | joint angles, velocities, torques |
+//! | `/fingers/force` | `twirl.CommandedForce` | commanded force, spherical and Cartesian |
+//! | `/contacts` | `twirl.Contacts` | normal and tangential force, force and friction angles, slip |
+//! | `/gait` | `twirl.Gait` | phase, each finger's operation, regrasps |
+//! | `/servo` | `twirl.ServoTiming` | execution time, jitter, overruns |
+//! | `/tendons` | `twirl.Tendons` | tensions, from the first frame that has them |
+//!
+//! ```
+//! use twirl_cli::log::{LogWriter, synthetic};
+//! let dir = tempfile::tempdir()?;
+//! let path = dir.path().join("run.mcap");
+//! let frames = synthetic::rotating_bar(1.0, 50, 2_000_000_000);
+//! let mut log = LogWriter::create(&path, &serde_json::json!({ "mu": 0.5 }), false)?;
+//! for frame in &frames {
+//!     log.write_frame(frame)?;
+//! }
+//! let stats = log.finish(&synthetic::summary(1.0, &frames))?;
+//! assert_eq!(stats.frames, 50);
+//! let info = twirl_cli::log::info::read_info(&path)?;
+//! assert_eq!(info.duration_ns(), 2_000_000_000);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod decimate;
+pub mod foxglove;
+mod frame;
+pub(crate) mod geometry;
+pub mod info;
+mod interrupt;
+pub mod plots;
+pub mod scene;
+mod schema;
+pub mod synthetic;
+mod writer;
+
+pub use decimate::Decimator;
+pub use frame::{
+    BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
+    LinkSegment, LogFrame, ServoFrame,
+};
+pub use interrupt::{InterruptError, interrupt_flag};
+pub use writer::{
+    CHANNELS, CONFIG_METADATA, ChannelSpec, LogError, LogStats, LogWriter, MESSAGE_ENCODING,
+    SCHEMA_ENCODING, SUMMARY_METADATA, TENDONS_CHANNEL, TWIRL_VERSION,
+};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,372 @@
+//! [`LogWriter`]: a run's MCAP file, one [`LogFrame`] at a time.
+//!
+//! Zstd-compressed chunks of JSON messages with JSON Schemas; log time and publish time are
+//! the frame's simulated time. The first record after the header is the metadata record
+//! `twirl` (`version`, and `config`: the whole configuration as a JSON string), so even a
+//! run cut short says what it was; [`LogWriter::finish`] adds the metadata record `summary`
+//! (`json`: the run summary) and renames the file into place. An interrupted run is
+//! finished the same way: stop simulating, call `finish` with the summary so far.
+//! A writer dropped without `finish` leaves no file behind.
+//!
+//! Compression runs on the calling thread: the log is small and the simulator needs the
+//! cores.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Compression, McapError, WriteOptions};
+use serde::Serialize;
+use serde_json::Value;
+
+use super::foxglove::{
+    FRAME_TRANSFORMS, POSE_IN_FRAME, SCENE_UPDATE, frame_transforms_schema, pose_in_frame_schema,
+    scene_update_schema,
+};
+use super::frame::LogFrame;
+use super::plots::{self, CONTACTS, FORCE, GAIT, JOINTS, SERVO, TENDONS};
+use super::scene::{bar_pose_message, scene_message, transforms_message};
+use crate::output::{OutputError, OutputFile};
+
+/// The twirl version written into every log.
+pub const TWIRL_VERSION: &str = env!("CARGO_PKG_VERSION");
+/// Name of the metadata record holding the version and the configuration.
+pub const CONFIG_METADATA: &str = "twirl";
+/// Name of the metadata record holding the run summary.
+pub const SUMMARY_METADATA: &str = "summary";
+/// Message encoding of every channel.
+pub const MESSAGE_ENCODING: &str = "json";
+/// Schema encoding of every channel.
+pub const SCHEMA_ENCODING: &str = "jsonschema";
+
+/// A channel of the log: its topic, schema name and schema.
+#[derive(Debug, Clone, Copy)]
+pub struct ChannelSpec {
+    /// Topic.
+    pub topic: &'static str,
+    /// Schema name (Foxglove's where it has one).
+    pub schema_name: &'static str,
+    /// Builds the JSON Schema.
+    pub schema: fn() -> Value,
+}
+
+/// The channels every log has, in the order they are registered.
+pub const CHANNELS: [ChannelSpec; 8] = [
+    ChannelSpec {
+        topic: "/scene",
+        schema_name: SCENE_UPDATE,
+        schema: scene_update_schema,
+    },
+    ChannelSpec {
+        topic: "/tf",
+        schema_name: FRAME_TRANSFORMS,
+        schema: frame_transforms_schema,
+    },
+    ChannelSpec {
+        topic: "/bar/pose",
+        schema_name: POSE_IN_FRAME,
+        schema: pose_in_frame_schema,
+    },
+    ChannelSpec {
+        topic: "/fingers/joints",
+        schema_name: JOINTS,
+        schema: plots::joints_schema,
+    },
+    ChannelSpec {
+        topic: "/fingers/force",
+        schema_name: FORCE,
+        schema: plots::force_schema,
+    },
+    ChannelSpec {
+        topic: "/contacts",
+        schema_name: CONTACTS,
+        schema: plots::contacts_schema,
+    },
+    ChannelSpec {
+        topic: "/gait",
+        schema_name: GAIT,
+        schema: plots::gait_schema,
+    },
+    ChannelSpec {
+        topic: "/servo",
+        schema_name: SERVO,
+        schema: plots::servo_schema,
+    },
+];
+
+/// The channel added with the first frame that has tendon tensions.
+pub const TENDONS_CHANNEL: ChannelSpec = ChannelSpec {
+    topic: "/tendons",
+    schema_name: TENDONS,
+    schema: plots::tendons_schema,
+};
+
+/// Why the log could not be written.
+#[derive(Debug)]
+pub enum LogError {
+    /// Opening or renaming the output file failed, or it exists and `force` was not given.
+    Output(OutputError),
+    /// The MCAP writer failed.
+    Mcap {
+        /// The log's path.
+        path: PathBuf,
+        /// What failed.
+        source: McapError,
+    },
+    /// A message, the configuration or the summary could not be encoded as JSON.
+    Encode {
+        /// What was being encoded.
+        what: &'static str,
+        /// Why.
+        source: serde_json::Error,
+    },
+    /// A frame's time is earlier than the previous frame's.
+    TimeWentBack {
+        /// Time of the previous frame, ns.
+        previous_ns: u64,
+        /// Time of the rejected frame, ns.
+        time_ns: u64,
+    },
+}
+
+impl fmt::Display for LogError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Output(e) => e.fmt(f),
+            Self::Mcap { path, source } => write!(f, "cannot write {}: {source}", path.display()),
+            Self::Encode { what, source } => {
+                write!(f, "cannot encode the {what} as JSON: {source}")
+            }
+            Self::TimeWentBack {
+                previous_ns,
+                time_ns,
+            } => write!(
+                f,
+                "log frame time_ns = {time_ns} is earlier than the previous frame's {previous_ns}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LogError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Output(e) => Some(e),
+            Self::Mcap { source, .. } => Some(source),
+            Self::Encode { source, .. } => Some(source),
+            Self::TimeWentBack { .. } => None,
+        }
+    }
+}
+
+impl From<OutputError> for LogError {
+    fn from(e: OutputError) -> Self {
+        Self::Output(e)
+    }
+}
+
+/// What a finished log holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogStats {
+    /// Where it was written.
+    pub path: PathBuf,
+    /// Frames written.
+    pub frames: u64,
+    /// Messages written.
+    pub messages: u64,
+    /// Simulated time from the first frame to the last, ns.
+    pub duration_ns: u64,
+}
+
+/// An MCAP log being written.
+pub struct LogWriter {
+    mcap: mcap::Writer<BufWriter<OutputFile>>,
+    path: PathBuf,
+    channels: [u16; CHANNELS.len()],
+    tendons: Option<u16>,
+    first_ns: Option<u64>,
+    last_ns: Option<u64>,
+    frames: u64,
+    messages: u64,
+}
+
+impl fmt::Debug for LogWriter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("LogWriter")
+            .field("path", &self.path)
+            .field("frames", &self.frames)
+            .finish_non_exhaustive()
+    }
+}
+
+impl LogWriter {
+    /// Starts a log at `path` recording `config`; refuses an existing `path` unless `force`.
+    pub fn create(path: &Path, config: &impl Serialize, force: bool) -> Result<Self, LogError> {
+        let config = serde_json::to_string(config).map_err(|source| LogError::Encode {
+            what: "configuration",
+            source,
+        })?;
+        let output = OutputFile::create(path, force)?;
+        let mcap_error = |source| LogError::Mcap {
+            path: path.to_path_buf(),
+            source,
+        };
+        let mut mcap = WriteOptions::new()
+            .compression(Some(Compression::Zstd))
+            .compression_threads(0)
+            .library(format!(
+                "twirl {TWIRL_VERSION} / {}",
+                mcap::LIBRARY_IDENTIFIER
+            ))
+            .create(BufWriter::new(output))
+            .map_err(mcap_error)?;
+        mcap.write_metadata(&Metadata {
+            name: CONFIG_METADATA.to_owned(),
+            metadata: BTreeMap::from([
+                ("version".to_owned(), TWIRL_VERSION.to_owned()),
+                ("config".to_owned(), config),
+            ]),
+        })
+        .map_err(mcap_error)?;
+        let mut channels = [0; CHANNELS.len()];
+        for (id, spec) in channels.iter_mut().zip(&CHANNELS) {
+            *id = add_channel(&mut mcap, spec).map_err(mcap_error)?;
+        }
+        Ok(Self {
+            mcap,
+            path: path.to_path_buf(),
+            channels,
+            tendons: None,
+            first_ns: None,
+            last_ns: None,
+            frames: 0,
+            messages: 0,
+        })
+    }
+
+    /// Where the log will be.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Frames written so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Writes one frame to every channel; frames must come in time order (equal times
+    /// allowed).
+    pub fn write_frame(&mut self, frame: &LogFrame) -> Result<(), LogError> {
+        let t = frame.time_ns;
+        if let Some(previous_ns) = self.last_ns
+            && t < previous_ns
+        {
+            return Err(LogError::TimeWentBack {
+                previous_ns,
+                time_ns: t,
+            });
+        }
+        let [scene, tf, bar_pose, joints, force, contacts, gait, servo] = self.channels;
+        self.message(scene, t, &scene_message(frame))?;
+        self.message(tf, t, &transforms_message(frame))?;
+        self.message(bar_pose, t, &bar_pose_message(frame))?;
+        self.message(joints, t, &plots::joints_message(frame))?;
+        self.message(force, t, &plots::force_message(frame))?;
+        self.message(contacts, t, &plots::contacts_message(frame))?;
+        self.message(gait, t, &plots::gait_message(frame))?;
+        self.message(servo, t, &plots::servo_message(frame))?;
+        if let Some(tendons) = plots::tendons_message(frame) {
+            let id = match self.tendons {
+                Some(id) => id,
+                None => {
+                    let id = add_channel(&mut self.mcap, &TENDONS_CHANNEL)
+                        .map_err(|source| self.mcap_error(source))?;
+                    *self.tendons.insert(id)
+                }
+            };
+            self.message(id, t, &tendons)?;
+        }
+        self.first_ns.get_or_insert(t);
+        self.last_ns = Some(t);
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Writes the summary, completes the file and renames it into place.
+    pub fn finish(mut self, summary: &impl Serialize) -> Result<LogStats, LogError> {
+        let summary = serde_json::to_string(summary).map_err(|source| LogError::Encode {
+            what: "run summary",
+            source,
+        })?;
+        self.mcap
+            .write_metadata(&Metadata {
+                name: SUMMARY_METADATA.to_owned(),
+                metadata: BTreeMap::from([("json".to_owned(), summary)]),
+            })
+            .map_err(|source| self.mcap_error(source))?;
+        self.mcap
+            .finish()
+            .map_err(|source| self.mcap_error(source))?;
+        let stats = LogStats {
+            path: self.path.clone(),
+            frames: self.frames,
+            messages: self.messages,
+            duration_ns: match (self.first_ns, self.last_ns) {
+                (Some(first), Some(last)) => last - first,
+                _ => 0,
+            },
+        };
+        let output = self
+            .mcap
+            .into_inner()
+            .into_inner()
+            .map_err(|e| OutputError::Io {
+                path: stats.path.clone(),
+                source: e.into_error(),
+            })?;
+        output.persist()?;
+        Ok(stats)
+    }
+
+    fn message(
+        &mut self,
+        channel_id: u16,
+        time_ns: u64,
+        message: &impl Serialize,
+    ) -> Result<(), LogError> {
+        let data = serde_json::to_vec(message).map_err(|source| LogError::Encode {
+            what: "log message",
+            source,
+        })?;
+        let header = MessageHeader {
+            channel_id,
+            // Wraps after 4 billion messages, as MCAP's 32-bit sequence does.
+            sequence: self.messages as u32,
+            log_time: time_ns,
+            publish_time: time_ns,
+        };
+        self.mcap
+            .write_to_known_channel(&header, &data)
+            .map_err(|source| self.mcap_error(source))?;
+        self.messages += 1;
+        Ok(())
+    }
+
+    fn mcap_error(&self, source: McapError) -> LogError {
+        LogError::Mcap {
+            path: self.path.clone(),
+            source,
+        }
+    }
+}
+
+fn add_channel<W: std::io::Write + std::io::Seek>(
+    mcap: &mut mcap::Writer<W>,
+    spec: &ChannelSpec,
+) -> Result<u16, McapError> {
+    let schema = (spec.schema)().to_string();
+    let schema_id = mcap.add_schema(spec.schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
+    mcap.add_channel(schema_id, spec.topic, MESSAGE_ENCODING, &BTreeMap::new())
+}
