@@ -1,4 +1,6 @@
 //! The pieces of the `twirl` command line, as a library so integration tests and other
-//! tools can use them: the run log ([`log`]) and all-or-nothing output files ([`output`]).
+//! tools can use them: the run log ([`log`]), the animated cross-section ([`animate`]) and
+//! all-or-nothing output files ([`output`]).
+pub mod animate;
 pub mod log;
 pub mod output;
