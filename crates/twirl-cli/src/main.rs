@@ -24,12 +24,16 @@ enum Command {
     /// Evaluate one planar three-finger grasp (section 2, eqs 1-12): each
     /// finger's force, force angle, friction angle and whether it sticks.
     Statics(commands::statics::StaticsArgs),
+    /// Summarise a log written by `twirl sim`: its channels, message counts,
+    /// simulated duration and the run's summary.
+    Info(commands::info::InfoArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Statics(args) => commands::statics::run(&args),
+        Command::Info(args) => commands::info::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
