@@ -1,5 +1,5 @@
 //! The simulator's configuration: plain serde structs with defaults, checked
-//! by [`SimConfig::validate`] before anything is simulated.
+//! by [`SimConfig::validate_fields`] (and [`crate::Scene::new`], which adds reachability) before anything is simulated.
 //!
 //! Every length is in metres, masses in kilograms, times in seconds; the
 //! unit is in each field's name. A configuration file may give any subset

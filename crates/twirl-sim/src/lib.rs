@@ -3,14 +3,27 @@
 #![deny(missing_docs)]
 
 pub mod bar_section;
+pub mod bar_truth;
 pub mod config;
 pub mod config_error;
+pub mod contact_truth;
+pub mod convert;
+pub mod failure;
 pub mod hand_setup;
+pub mod hold;
 pub mod rng;
+pub mod scene;
+pub mod sensors;
 
 pub use bar_section::{BarSection, BarShape};
+pub use bar_truth::BarTracker;
 pub use config::{
     BarConfig, ContactPlacement, HandConfig, HandLayoutKind, Mode, PhysicsConfig, SimConfig,
 };
 pub use config_error::ConfigError;
+pub use contact_truth::FingerContact;
+pub use failure::{Failure, FailureLimits, FailureMode, FailureMonitor};
 pub use hand_setup::{Elbow, HandSetup};
+pub use hold::{PinchGains, PinchHold};
+pub use scene::{BarPose, Scene};
+pub use sensors::JointSensors;

@@ -1,0 +1,300 @@
+//! Failure detection from ground truth, named as the paper names its
+//! failures: the run stops cleanly at the first one.
+
+use core::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::bar_truth::BarTracker;
+use crate::contact_truth::FingerContact;
+use crate::scene::BarPose;
+
+/// How a run failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureMode {
+    /// Held by fewer than two fingers for longer than the grace time, or
+    /// moved off beyond the hand's reach.
+    Dropped,
+    /// The bar's long axis tilted off the twirl axis past the threshold
+    /// (3D).
+    Yaw,
+    /// The bar pushed into a finger at the wrong place (a link other than
+    /// the fingertip).
+    Collision,
+    /// No rotation progress for the set time.
+    Jammed,
+    /// Non-finite or runaway state.
+    Diverged,
+}
+
+impl fmt::Display for FailureMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            FailureMode::Dropped => "dropped",
+            FailureMode::Yaw => "yaw",
+            FailureMode::Collision => "collision",
+            FailureMode::Jammed => "jammed",
+            FailureMode::Diverged => "diverged",
+        })
+    }
+}
+
+/// A failure, when and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// Which failure.
+    pub mode: FailureMode,
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// What was seen.
+    pub detail: String,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} at {:.3} s: {}", self.mode, self.time_s, self.detail)
+    }
+}
+
+/// Thresholds of [`FailureMonitor`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FailureLimits {
+    /// How long fewer than two fingers may touch, s (a finger lands a
+    /// little after another lifts).
+    pub drop_grace_s: f64,
+    /// Distance of the bar's centre from its start counted as dropped, m.
+    pub drop_distance_m: f32,
+    /// Tilt of the long axis counted as yaw, degrees.
+    pub yaw_deg: f32,
+    /// Force on a finger's links 1 or 2 counted as collision, N.
+    pub collision_force_n: f32,
+    /// Time without rotation progress counted as jammed, s (0: never).
+    pub jam_time_s: f64,
+    /// Rotation that counts as progress within `jam_time_s`, degrees.
+    pub jam_progress_deg: f32,
+    /// Bar speed counted as diverged, m/s.
+    pub diverged_speed_m_s: f32,
+}
+
+impl Default for FailureLimits {
+    fn default() -> Self {
+        Self {
+            drop_grace_s: 0.1,
+            drop_distance_m: 0.015,
+            yaw_deg: 10.0,
+            collision_force_n: 0.05,
+            jam_time_s: 0.0,
+            jam_progress_deg: 2.0,
+            diverged_speed_m_s: 5.0,
+        }
+    }
+}
+
+/// Watches a run for failures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FailureMonitor {
+    /// Thresholds.
+    pub limits: FailureLimits,
+    few_contacts_since: Option<f64>,
+    progress_mark: (f64, f64),
+}
+
+impl FailureMonitor {
+    /// A monitor with `limits`.
+    pub fn new(limits: FailureLimits) -> Self {
+        Self {
+            limits,
+            few_contacts_since: None,
+            progress_mark: (0.0, 0.0),
+        }
+    }
+
+    /// Checks the state after a step; the first failure found, if any.
+    pub fn check(
+        &mut self,
+        time_s: f64,
+        pose: &BarPose,
+        contacts: &[FingerContact; 3],
+        tracker: &BarTracker,
+    ) -> Option<Failure> {
+        let l = &self.limits;
+        let fail = |mode, detail: String| {
+            Some(Failure {
+                mode,
+                time_s,
+                detail,
+            })
+        };
+        let finite = pose.position.iter().all(|v| v.is_finite())
+            && pose.rotation.matrix().iter().all(|v| v.is_finite())
+            && pose.linear_velocity.iter().all(|v| v.is_finite());
+        if !finite {
+            return fail(FailureMode::Diverged, "non-finite bar state".into());
+        }
+        let speed = pose.linear_velocity.norm();
+        if speed > l.diverged_speed_m_s {
+            return fail(FailureMode::Diverged, format!("bar speed {speed:.2} m/s"));
+        }
+        if let Some((f, c)) = contacts
+            .iter()
+            .enumerate()
+            .find(|(_, c)| c.link_force > l.collision_force_n)
+        {
+            return fail(
+                FailureMode::Collision,
+                format!("bar against finger {f}'s links with {:.3} N", c.link_force),
+            );
+        }
+        let tilt = tracker.max_tilt().to_degrees();
+        if tilt > l.yaw_deg {
+            return fail(
+                FailureMode::Yaw,
+                format!("long axis tilted {tilt:.1} degrees"),
+            );
+        }
+        let moved = (pose.position - tracker.start()).norm();
+        if moved > l.drop_distance_m {
+            return fail(
+                FailureMode::Dropped,
+                format!("bar centre {:.1} mm from its start", moved * 1e3),
+            );
+        }
+        let touching = contacts.iter().filter(|c| c.touching).count();
+        if touching < 2 {
+            let since = *self.few_contacts_since.get_or_insert(time_s);
+            if time_s - since > l.drop_grace_s {
+                return fail(
+                    FailureMode::Dropped,
+                    format!("held by {touching} finger(s) for {:.3} s", time_s - since),
+                );
+            }
+        } else {
+            self.few_contacts_since = None;
+        }
+        if l.jam_time_s > 0.0 {
+            let rotation = tracker.rotation();
+            if (rotation - self.progress_mark.1).abs() >= f64::from(l.jam_progress_deg.to_radians())
+            {
+                self.progress_mark = (time_s, rotation);
+            } else if time_s - self.progress_mark.0 > l.jam_time_s {
+                return fail(
+                    FailureMode::Jammed,
+                    format!(
+                        "turned under {} degrees in {:.1} s",
+                        l.jam_progress_deg, l.jam_time_s
+                    ),
+                );
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Rotation3, Vector3};
+
+    fn pose(position: Vector3<f32>, rotation: Rotation3<f32>) -> BarPose {
+        BarPose {
+            position,
+            rotation,
+            linear_velocity: Vector3::zeros(),
+            angular_velocity: Vector3::zeros(),
+        }
+    }
+
+    fn touching(n: usize) -> [FingerContact; 3] {
+        let mut c = [FingerContact::default(); 3];
+        for k in c.iter_mut().take(n) {
+            k.touching = true;
+        }
+        c
+    }
+
+    #[test]
+    fn each_failure_is_named() {
+        let still = pose(Vector3::zeros(), Rotation3::identity());
+        let tracker = BarTracker::new(&still);
+        let mut m = FailureMonitor::new(FailureLimits::default());
+        assert_eq!(m.check(0.0, &still, &touching(3), &tracker), None);
+
+        // Two fingers hold: fine; one finger for longer than the grace: dropped.
+        assert_eq!(m.check(0.01, &still, &touching(2), &tracker), None);
+        assert_eq!(m.check(0.02, &still, &touching(1), &tracker), None);
+        let f = m.check(0.2, &still, &touching(1), &tracker).unwrap();
+        assert_eq!(f.mode, FailureMode::Dropped);
+        assert!(f.to_string().starts_with("dropped at 0.200 s"), "{f}");
+
+        let mut m = FailureMonitor::new(FailureLimits::default());
+        let far = pose(Vector3::new(0.02, 0.0, 0.0), Rotation3::identity());
+        assert_eq!(
+            m.check(0.0, &far, &touching(3), &tracker).unwrap().mode,
+            FailureMode::Dropped
+        );
+
+        let tilted = pose(
+            Vector3::zeros(),
+            Rotation3::from_axis_angle(&Vector3::x_axis(), 0.3),
+        );
+        let mut t = tracker.clone();
+        t.update(&tilted);
+        assert_eq!(
+            m.check(0.0, &tilted, &touching(3), &t).unwrap().mode,
+            FailureMode::Yaw
+        );
+
+        let mut c = touching(3);
+        c[2].link_force = 0.2;
+        assert_eq!(
+            m.check(0.0, &still, &c, &tracker).unwrap().mode,
+            FailureMode::Collision
+        );
+
+        let mut nan = still;
+        nan.position.x = f32::NAN;
+        assert_eq!(
+            m.check(0.0, &nan, &touching(3), &tracker).unwrap().mode,
+            FailureMode::Diverged
+        );
+        let mut fast = still;
+        fast.linear_velocity.x = 10.0;
+        assert_eq!(
+            m.check(0.0, &fast, &touching(3), &tracker).unwrap().mode,
+            FailureMode::Diverged
+        );
+    }
+
+    #[test]
+    fn jammed_only_when_enabled_and_stuck() {
+        let still = pose(Vector3::zeros(), Rotation3::identity());
+        let mut tracker = BarTracker::new(&still);
+        let mut m = FailureMonitor::new(FailureLimits::default());
+        assert_eq!(m.check(100.0, &still, &touching(3), &tracker), None);
+        let mut m = FailureMonitor::new(FailureLimits {
+            jam_time_s: 1.0,
+            ..FailureLimits::default()
+        });
+        // Turning steadily is progress.
+        for k in 0..300 {
+            let t = k as f64 * 0.01;
+            let p = pose(
+                Vector3::zeros(),
+                Rotation3::from_axis_angle(&Vector3::z_axis(), 0.01 * k as f32),
+            );
+            tracker.update(&p);
+            assert_eq!(m.check(t, &p, &touching(3), &tracker), None);
+        }
+        let p = pose(
+            Vector3::zeros(),
+            Rotation3::from_axis_angle(&Vector3::z_axis(), 2.99),
+        );
+        let f = (300..500)
+            .find_map(|k| m.check(k as f64 * 0.01, &p, &touching(3), &tracker))
+            .unwrap();
+        assert_eq!(f.mode, FailureMode::Jammed);
+        assert!(f.time_s > 3.9 && f.time_s < 4.1, "{}", f.time_s);
+    }
+}

@@ -1,0 +1,237 @@
+//! The hand holds the bar still by a Jacobian-transpose pinch (twirl-core's
+//! eq 20), the contact-force readout agrees with statics, and a run is
+//! bit-for-bit repeatable.
+
+use twirl_sim::{BarTracker, ContactPlacement, Mode, PinchGains, PinchHold, Scene, SimConfig};
+
+/// Runs the pinch for `steps`, returning the scene, the tracker and the
+/// bar's (x, y, z, twist) after every step as raw bits.
+fn run_hold(
+    config: &SimConfig,
+    gains: PinchGains,
+    steps: usize,
+) -> (Scene, BarTracker, Vec<[u32; 4]>) {
+    let mut scene = Scene::new(config).unwrap();
+    let hold = PinchHold::new(scene.setup(), config.hand.layout, gains);
+    let mut tracker = BarTracker::new(&scene.bar_pose());
+    let mut trace = Vec::with_capacity(steps);
+    for _ in 0..steps {
+        let tau = hold.torques(&scene.joint_sensors());
+        scene.set_joint_torques(&tau);
+        scene.step();
+        let p = scene.bar_pose();
+        tracker.update(&p);
+        trace.push([
+            p.position.x.to_bits(),
+            p.position.y.to_bits(),
+            p.position.z.to_bits(),
+            (tracker.rotation() as f32).to_bits(),
+        ]);
+    }
+    (scene, tracker, trace)
+}
+
+#[test]
+fn three_fingers_hold_the_bar_still_for_a_second_in_both_modes() {
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let config = SimConfig::for_mode(mode);
+        let gains = PinchGains::default();
+        let (scene, tracker, _) = run_hold(&config, gains, 1000);
+        assert!(
+            tracker.max_translation() < 1e-4,
+            "{mode}: bar moved {} mm",
+            tracker.max_translation() * 1e3
+        );
+        assert!(
+            tracker.rotation().abs().to_degrees() < 0.05,
+            "{mode}: turned {} rad",
+            tracker.rotation()
+        );
+        assert!(
+            tracker.max_tilt().to_degrees() < 0.05,
+            "{mode}: tilted {} rad",
+            tracker.max_tilt()
+        );
+        for (f, c) in scene.contacts().iter().enumerate() {
+            assert!(c.touching, "{mode} finger {f}");
+            let commanded = gains.normal_force[f];
+            assert!(
+                (c.normal_force - commanded).abs() < 0.02 * commanded,
+                "{mode} finger {f}: {} N for {commanded} N",
+                c.normal_force
+            );
+            // A still grasp carries no tangential load to speak of.
+            assert!(
+                c.force_ratio() < 0.05,
+                "{mode} finger {f}: T/N {}",
+                c.force_ratio()
+            );
+            assert!(
+                c.slip_velocity.norm() < 1e-4,
+                "{mode} finger {f}: slip {}",
+                c.slip_velocity.norm()
+            );
+            assert_eq!(c.link_force, 0.0);
+            // The bar is pushed along each face's inward normal.
+            assert!((c.normal - scene.setup().normals[f]).norm() < 1e-3);
+        }
+    }
+}
+
+#[test]
+fn same_config_and_seed_give_bit_identical_runs() {
+    let mut config = SimConfig::for_mode(Mode::ThreeD);
+    config.hand.placement_noise_m = 3e-4;
+    config.seed = 42;
+    let (_, _, a) = run_hold(&config, PinchGains::default(), 300);
+    let (_, _, b) = run_hold(&config, PinchGains::default(), 300);
+    assert_eq!(a, b);
+    config.seed = 43;
+    let (_, _, c) = run_hold(&config, PinchGains::default(), 300);
+    assert_ne!(a, c, "a different seed places the fingers differently");
+}
+
+/// Thumb and finger 2 opposed on one line; finger 3 parked 10 mm off the
+/// bar, held in place by stiffness. The thumb also springs along its
+/// normal: a pure-force pinch is neutral along its own axis and would
+/// wander; with the spring, equilibrium still demands equal forces, so
+/// finger 2's commanded 1 N is what both must read.
+fn two_finger_pinch(mode: Mode) -> (SimConfig, PinchGains) {
+    let mut config = SimConfig::for_mode(mode);
+    config.hand.contacts = Some([
+        ContactPlacement {
+            face: 0,
+            along_m: 0.0,
+            z_m: 0.0,
+        },
+        ContactPlacement {
+            face: 3,
+            along_m: 0.0,
+            z_m: 0.0,
+        },
+        ContactPlacement {
+            face: 3,
+            along_m: -0.007,
+            z_m: 0.0,
+        },
+    ]);
+    config.hand.placement_offset_m[2] = [0.0, 0.01, 0.0];
+    let gains = PinchGains {
+        normal_force: [1.0, 1.0, 0.0],
+        normal_stiffness: [100.0, 0.0, 200.0],
+        ..PinchGains::default()
+    };
+    (config, gains)
+}
+
+#[test]
+fn a_two_finger_pinch_reads_back_the_commanded_normal_forces() {
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let (config, gains) = two_finger_pinch(mode);
+        let (scene, tracker, _) = run_hold(&config, gains, 500);
+        let c = scene.contacts();
+        assert!(!c[2].touching, "{mode}: the parked finger stays off");
+        // In 3D the line contact's centre sits a few millimetres along the
+        // distal link from the servo's assumed point, which changes the
+        // force the same torques produce (section 4, eq 22): measured
+        // 0.96 N for 1 N. The planar fingertip touches end-on, where the
+        // servo assumes.
+        let tolerance = if mode == Mode::Planar { 0.01 } else { 0.05 };
+        for (f, k) in c.iter().take(2).enumerate() {
+            assert!(k.touching);
+            assert!(
+                (k.normal_force - 1.0).abs() < tolerance,
+                "{mode} finger {f}: {} N",
+                k.normal_force
+            );
+        }
+        // Newton's third law on the bar: the two forces cancel.
+        assert!((c[0].force + c[1].force).norm() < 0.01, "{mode}");
+        // Two compliant fingers let the bar settle a little as the
+        // contacts load up (measured: 0.4 mm and 1.6 degrees in planar).
+        assert!(
+            tracker.max_translation() < 1e-3,
+            "{mode}: moved {} mm",
+            tracker.max_translation() * 1e3
+        );
+        assert!(
+            tracker.rotation().to_degrees().abs() < 3.0,
+            "{mode}: turned {} deg",
+            tracker.rotation().to_degrees()
+        );
+    }
+}
+
+#[test]
+fn friction_readout_carries_the_weight() {
+    // Gravity along -x, in the twirling plane: the three pinching fingers'
+    // friction must hold the bar's weight, m g along +x.
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let mut config = SimConfig::for_mode(mode);
+        config.physics.gravity_m_s2 = [-9.81, 0.0, 0.0];
+        let weight = config.bar.mass_kg * 9.81;
+        // The thumb also springs along its normal, so that the pinch pair
+        // does not wander across the faces while friction carries the
+        // load.
+        let gains = PinchGains {
+            normal_stiffness: [100.0, 0.0, 0.0],
+            tangential_stiffness: 800.0,
+            ..PinchGains::default()
+        };
+        let (scene, tracker, _) = run_hold(&config, gains, 500);
+        let c = scene.contacts();
+        let total: nalgebra::Vector3<f32> = c.iter().map(|c| c.force).sum();
+        assert!(
+            (total.x - weight).abs() < 0.02 * weight,
+            "{mode}: {total:?} for {weight} N"
+        );
+        assert!(
+            total.y.abs() < 0.01 * weight && total.z.abs() < 0.01 * weight,
+            "{mode}: {total:?}"
+        );
+        for (f, k) in c.iter().enumerate() {
+            assert!(
+                k.force_ratio() <= config.hand.friction[f] * 1.001,
+                "{mode} finger {f}: T/N {}",
+                k.force_ratio()
+            );
+        }
+        assert!(
+            tracker.max_translation() < 1e-3,
+            "{mode}: sagged {} mm",
+            tracker.max_translation() * 1e3
+        );
+    }
+}
+
+#[test]
+fn an_overload_slips_every_contact_at_the_friction_limit() {
+    // 40 m/s^2 along -x asks 2 N of friction from a grasp that can give
+    // mu (1 + 0.5 + 0.5) = 1 N: the bar slides through the fingers.
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let mut config = SimConfig::for_mode(mode);
+        config.physics.gravity_m_s2 = [-40.0, 0.0, 0.0];
+        let gains = PinchGains {
+            normal_stiffness: [100.0, 0.0, 0.0],
+            ..PinchGains::default()
+        };
+        // 20 ms: the bar slides about 4 mm, still on its faces.
+        let (scene, _, _) = run_hold(&config, gains, 20);
+        for (f, c) in scene.contacts().iter().enumerate() {
+            assert!(c.touching, "{mode} finger {f}");
+            assert!(
+                (c.force_ratio() - config.hand.friction[f]).abs() < 0.02,
+                "{mode} finger {f}: T/N {}",
+                c.force_ratio()
+            );
+            // The bar's surface runs -x past each fingertip, and friction
+            // on the bar opposes it.
+            assert!(
+                c.slip_velocity.x < -0.01,
+                "{mode} finger {f}: slip {:?}",
+                c.slip_velocity
+            );
+            assert!(c.force.x > 0.0);
+        }
+    }
+}
