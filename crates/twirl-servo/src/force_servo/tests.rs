@@ -1,0 +1,380 @@
+use super::*;
+use core::f32::consts::FRAC_PI_2;
+use nalgebra::{Rotation3, Vector3};
+use proptest::prelude::*;
+use std::string::ToString;
+use twirl_core::finger::{FingerGeometry, HandGeometry, PlanarDimensions, StanfordJplHandLayout};
+use twirl_core::spherical::{
+    SphericalCoords, SphericalFrame, SphericalSetpoint, spherical_force, spherical_to_cartesian,
+};
+
+/// Three planar fingers (60, 60, 25 mm links, all axes z) pointing along
+/// world +x at zero angles, bases well apart.
+fn planar_hand() -> HandGeometry {
+    let base = |x: f32, y: f32| {
+        FingerGeometry::planar(
+            Vector3::new(x, y, 0.0),
+            Rotation3::identity(),
+            &PlanarDimensions::default(),
+        )
+        .unwrap()
+    };
+    HandGeometry {
+        fingers: [base(0.0, 0.0), base(0.0, 0.3), base(0.3, 0.3)],
+    }
+}
+
+fn servo(hand: HandGeometry) -> ForceServo {
+    ForceServo::new(hand, ServoConfig { max_force_n: 100.0 }).unwrap()
+}
+
+fn setpoint(
+    r_o: f32,
+    theta_o: f32,
+    bias: [f32; 3],
+    stiffness: [f32; 3],
+    damping: f32,
+) -> SphericalSetpoint {
+    SphericalSetpoint {
+        r_o,
+        theta_o,
+        phi_o: FRAC_PI_2,
+        bias: Vector3::from(bias),
+        stiffness: Vector3::from(stiffness),
+        damping,
+    }
+}
+
+/// A set point that asks for nothing (fingers 1 and 2 in single-finger
+/// tests): no bias, no stiffness.
+fn idle() -> FingerSetpoint {
+    FingerSetpoint::new(
+        Origin::World(Vector3::new(1.0, 1.0, 0.0)),
+        setpoint(0.0, 0.0, [0.0; 3], [0.0; 3], 0.0),
+    )
+}
+
+#[test]
+fn torques_match_the_equations_worked_by_hand() {
+    // Finger 0 straight along +x: tip (0.145, 0, 0); J's columns are
+    // z x (tip - joint i): (0, 0.145, 0), (0, 0.085, 0), (0, 0.025, 0).
+    // Origin 5 cm further along x: r = (0.05, 0, 0), theta = 0, phi = 90 deg.
+    // r_o = 0.04 m -> dr = 0.01 m; theta_o = 0.1 -> dtheta = -0.1.
+    // Eq 16: F_r = 0.5 + 100 * 0.01 = 1.5 N; F_theta = 100 * 0.05 * (-0.1) = -0.5 N.
+    // Eq 18 at theta = 0, phi = 90 deg: e_r = x, e_theta = y. Eq 19: with
+    // q' = (1, 0, 0) the tip moves at (0, 0.145, 0) m/s, damping 2 N s/m
+    // takes 0.29 N off F_y: F = (1.5, -0.79, 0). Eq 20: tau = J^T F.
+    let servo = servo(planar_hand());
+    let sp = FingerSetpoint::new(
+        Origin::World(Vector3::new(0.195, 0.0, 0.0)),
+        setpoint(0.04, 0.1, [0.5, 0.0, 0.0], [100.0, 100.0, 0.0], 2.0),
+    );
+    let mut input = HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    input.joint_velocities[0] = [1.0, 0.0, 0.0];
+    let out = servo.tick(&input, &[sp, idle(), idle()]).unwrap();
+    let f = out.fingers[0].force;
+    assert!((f - Vector3::new(1.5, -0.79, 0.0)).amax() < 1e-5, "{f}");
+    let expected = Vector3::new(0.145, 0.085, 0.025) * -0.79;
+    assert!(
+        (out.fingers[0].torques - expected).amax() < 1e-6,
+        "{}",
+        out.fingers[0].torques
+    );
+    assert!((out.fingers[0].spherical.error - Vector3::new(0.01, -0.005, 0.0)).amax() < 1e-6);
+}
+
+#[test]
+fn origin_on_another_fingertip_is_resolved_every_tick() {
+    let servo = servo(planar_hand());
+    let sp = FingerSetpoint::new(
+        Origin::Fingertip(1),
+        setpoint(0.1, 2.0, [1.0, 0.2, 0.0], [50.0, 80.0, 0.0], 0.0),
+    );
+    for q1 in [-FRAC_PI_2, -1.2, -0.4] {
+        let mut input = HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        input.joint_angles[1] = [q1, 0.3, -0.2];
+        let pose = servo.sense(&input).unwrap();
+        let out = servo.forces(&pose, None, &[sp, idle(), idle()]).unwrap();
+        let other = pose.kinematics[1].tip;
+        assert_eq!(out.fingers[0].origin, other);
+        let direct = spherical_force(
+            &pose.kinematics[0].tip,
+            &Vector3::zeros(),
+            &SphericalFrame::at(other),
+            &sp.spherical,
+        )
+        .unwrap();
+        assert!((out.fingers[0].force - direct.force).amax() < 1e-6);
+        let tau = pose.kinematics[0].jacobian.transpose() * direct.force;
+        assert!((out.fingers[0].torques - tau).amax() < 1e-6);
+    }
+}
+
+/// Eq 20's J^T turns each spherical stiffness axis into a restoring joint
+/// torque: moving the tip a little along that axis (through J^-1) gives
+/// torques doing negative work on the move.
+fn restoring_case(q_noise: [f32; 9], origin_dir: Vector3<f32>, axis: usize) {
+    let layout = StanfordJplHandLayout::default();
+    let servo = servo(layout.hand().unwrap());
+    let mut q = layout.nominal_joint_angles();
+    for (i, n) in q_noise.iter().enumerate() {
+        q[i / 3][i % 3] += n;
+    }
+    let input = HandInput::new(q, [[0.0; 3]; 3]);
+    let pose = servo.sense(&input).unwrap();
+    let finger = axis % 3;
+    let k = pose.kinematics[finger];
+    let Some(j_inv) = k.jacobian.try_inverse() else {
+        return;
+    };
+    if k.jacobian.determinant().abs() < 1e-6 {
+        return;
+    }
+    // Target: the tip itself, about an origin 4 cm away.
+    let origin = k.tip + origin_dir.normalize() * 0.04;
+    let coords = SphericalCoords::from_displacement(&(origin - k.tip), 0.0).unwrap();
+    if coords.sin_phi() < 0.2 {
+        return;
+    }
+    let sp_axis = axis / 3 % 3;
+    let mut stiffness = [0.0; 3];
+    stiffness[sp_axis] = 300.0;
+    let sp = FingerSetpoint::new(
+        Origin::World(origin),
+        SphericalSetpoint {
+            r_o: coords.r(),
+            theta_o: coords.theta(),
+            phi_o: coords.phi(),
+            bias: Vector3::zeros(),
+            stiffness: Vector3::from(stiffness),
+            damping: 0.0,
+        },
+    );
+    let mut setpoints = [idle(); 3];
+    setpoints[finger] = sp;
+    let e_axis = spherical_to_cartesian(&coords).column(sp_axis).into_owned();
+    for sign in [1.0f32, -1.0] {
+        let dq = j_inv * (e_axis * (sign * 1e-3));
+        let mut moved = q;
+        for j in 0..3 {
+            moved[finger][j] += dq[j];
+        }
+        let out = servo
+            .tick(&HandInput::new(moved, [[0.0; 3]; 3]), &setpoints)
+            .unwrap();
+        let work = out.fingers[finger].torques.dot(&dq);
+        assert!(
+            work < 0.0,
+            "axis {sp_axis} finger {finger} sign {sign}: tau . dq = {work}"
+        );
+        // About k * 1 mm against the move.
+        let along = out.fingers[finger].force.dot(&e_axis) * sign;
+        assert!((along + 0.3).abs() < 0.03, "force along the move {along}");
+    }
+}
+
+proptest! {
+    #[test]
+    fn every_stiffness_axis_restores_at_the_torque_level(
+        q_noise in prop::array::uniform9(-0.2f32..0.2),
+        dir in prop::array::uniform3(-1.0f32..1.0),
+        axis in 0usize..9,
+    ) {
+        let dir = Vector3::from(dir);
+        prop_assume!(dir.norm() > 0.2);
+        restoring_case(q_noise, dir, axis);
+    }
+}
+
+#[test]
+fn each_axis_restores_at_the_nominal_posture() {
+    for axis in 0..9 {
+        restoring_case([0.0; 9], Vector3::new(0.3, 0.8, 0.1), axis);
+    }
+}
+
+#[test]
+fn force_limit_scales_the_force_down() {
+    let servo = ForceServo::new(planar_hand(), ServoConfig::default()).unwrap();
+    let sp = FingerSetpoint::new(
+        Origin::World(Vector3::new(0.195, 0.0, 0.0)),
+        setpoint(0.0, 0.3, [0.0; 3], [1e4, 1e4, 0.0], 0.0),
+    );
+    let out = servo
+        .tick(
+            &HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]),
+            &[sp, idle(), idle()],
+        )
+        .unwrap();
+    let f = out.fingers[0];
+    assert!((f.force.norm() - 5.0).abs() < 1e-4);
+    assert!((f.force.normalize() - f.spherical.force.normalize()).norm() < 1e-5);
+}
+
+#[test]
+fn damping_relative_to_a_moving_origin() {
+    // Fingers 0 and 1 both turning at 1 rad/s about joint 1: finger 0's
+    // origin on finger 1 moves with it along y.
+    let servo = servo(planar_hand());
+    let mut sp = FingerSetpoint::new(
+        Origin::Fingertip(1),
+        setpoint(0.1, 0.0, [0.0; 3], [0.0; 3], 3.0),
+    );
+    let mut input = HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    input.joint_velocities = [[1.0, 0.0, 0.0]; 3];
+    let world = servo.tick(&input, &[sp, idle(), idle()]).unwrap().fingers[0].force;
+    // Both tips move at (0, 0.145, 0): damping against the world velocity.
+    assert!(
+        (world - Vector3::new(0.0, -0.435, 0.0)).amax() < 1e-5,
+        "{world}"
+    );
+    sp.damping_reference = DampingReference::Origin;
+    let relative = servo.tick(&input, &[sp, idle(), idle()]).unwrap().fingers[0].force;
+    assert!(relative.amax() < 1e-6, "{relative}");
+}
+
+#[test]
+fn distal_hold_adds_a_moment_through_the_joint_axes() {
+    // Distal link along +x, hold toward +y with 0.1 N m/rad: M = 0.1 (x X y)
+    // = 0.1 z, and W^T M = 0.1 on every (z) joint. No force asked.
+    let servo = servo(planar_hand());
+    let mut sp = idle();
+    sp.distal = Some(DistalHold {
+        direction: Vector3::y(),
+        stiffness_nm_per_rad: 0.1,
+        damping_nms_per_rad: 0.0,
+    });
+    let out = servo
+        .tick(
+            &HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]),
+            &[sp, idle(), idle()],
+        )
+        .unwrap();
+    assert!((out.fingers[0].torques - Vector3::new(0.1, 0.1, 0.1)).amax() < 1e-6);
+    sp.distal = Some(DistalHold {
+        direction: Vector3::y(),
+        stiffness_nm_per_rad: -1.0,
+        damping_nms_per_rad: 0.0,
+    });
+    let err = servo
+        .tick(
+            &HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]),
+            &[sp, idle(), idle()],
+        )
+        .unwrap_err();
+    assert_eq!(err.finger, 0);
+    assert!(matches!(
+        err.kind,
+        ServoErrorKind::Input {
+            field: "distal.stiffness_nm_per_rad",
+            ..
+        }
+    ));
+}
+
+#[test]
+fn bad_input_is_an_error_naming_the_finger() {
+    let servo = servo(planar_hand());
+    let input = HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    let own = FingerSetpoint::new(
+        Origin::Fingertip(2),
+        setpoint(0.1, 0.0, [1.0, 0.0, 0.0], [0.0; 3], 0.0),
+    );
+    let err = servo.tick(&input, &[idle(), idle(), own]).unwrap_err();
+    assert_eq!(
+        err,
+        ServoError {
+            finger: 2,
+            kind: ServoErrorKind::OriginFinger { index: 2 }
+        }
+    );
+    assert!(
+        err.to_string()
+            .starts_with("fingers[2]: origin = Fingertip(2)")
+    );
+    let far = FingerSetpoint {
+        origin: Origin::Fingertip(7),
+        ..own
+    };
+    assert!(servo.tick(&input, &[idle(), far, idle()]).is_err());
+    let object = FingerSetpoint {
+        origin: Origin::ObjectCentre,
+        ..own
+    };
+    let err = servo.tick(&input, &[object, idle(), idle()]).unwrap_err();
+    assert_eq!(err.kind, ServoErrorKind::NoObjectEstimate);
+    let mut nan = input;
+    nan.joint_angles[1][2] = f32::NAN;
+    assert_eq!(servo.tick(&nan, &[idle(); 3]).unwrap_err().finger, 1);
+    let mut nan = input;
+    nan.joint_velocities[2][0] = f32::INFINITY;
+    let err = servo.tick(&nan, &[idle(); 3]).unwrap_err();
+    assert_eq!(err.finger, 2);
+    let bad = FingerSetpoint::new(
+        Origin::World(Vector3::new(f32::NAN, 0.0, 0.0)),
+        own.spherical,
+    );
+    assert!(servo.tick(&input, &[bad, idle(), idle()]).is_err());
+    // The fingertip on its own origin: the spherical maths refuses.
+    let on_tip = FingerSetpoint::new(Origin::World(Vector3::new(0.145, 0.0, 0.0)), own.spherical);
+    assert!(matches!(
+        servo
+            .tick(&input, &[on_tip, idle(), idle()])
+            .unwrap_err()
+            .kind,
+        ServoErrorKind::Spherical(_)
+    ));
+    assert!(ForceServo::new(planar_hand(), ServoConfig { max_force_n: 0.0 }).is_err());
+    assert!(
+        ForceServo::new(
+            planar_hand(),
+            ServoConfig {
+                max_force_n: f32::NAN
+            }
+        )
+        .is_err()
+    );
+}
+
+#[test]
+fn object_centre_origin_uses_the_estimate() {
+    let servo = servo(planar_hand());
+    let mut input = HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    input.object = Some(ObjectEstimate {
+        pose: nalgebra::Isometry3::translation(0.195, 0.0, 0.0),
+        velocity: Vector3::zeros(),
+    });
+    let sp = FingerSetpoint::new(
+        Origin::ObjectCentre,
+        setpoint(0.05, 0.0, [1.0, 0.0, 0.0], [0.0; 3], 0.0),
+    );
+    let out = servo.tick(&input, &[sp, idle(), idle()]).unwrap();
+    assert!((out.fingers[0].force - Vector3::x()).amax() < 1e-6);
+}
+
+#[test]
+fn cartesian_target_and_bias_invert_the_set_point() {
+    // A set point built from a point about an origin gives that point back,
+    // in a turned frame too.
+    let origin = Vector3::new(0.01, -0.02, 0.005);
+    let point = Vector3::new(0.04, 0.01, -0.01);
+    let orientation = Rotation3::from_axis_angle(&Vector3::y_axis(), 0.7);
+    let r = orientation * (origin - point);
+    let c = SphericalCoords::from_displacement(&r, 0.0).unwrap();
+    let mut sp = FingerSetpoint::new(
+        Origin::World(origin),
+        SphericalSetpoint {
+            r_o: c.r(),
+            theta_o: c.theta(),
+            phi_o: c.phi(),
+            bias: Vector3::new(1.0, 0.0, 0.0),
+            stiffness: Vector3::zeros(),
+            damping: 0.0,
+        },
+    );
+    sp.orientation = orientation;
+    assert!((sp.cartesian_target(&origin).unwrap() - point).norm() < 1e-6);
+    // A radial bias points from the target to the origin.
+    let b = sp.cartesian_bias().unwrap();
+    assert!((b - (origin - point).normalize()).norm() < 1e-5);
+}
