@@ -1,0 +1,42 @@
+//! The gait's errors.
+
+use core::fmt;
+
+/// Why the gait refused a configuration or a tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GaitError {
+    /// A configuration field out of its documented range.
+    Config {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f32,
+    },
+    /// A sensed value that is not finite.
+    Senses {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f32,
+    },
+    /// The fingertips are placed so that a needed direction is undefined
+    /// (two fingertips on one spot, a chord along the bar's axis).
+    Degenerate {
+        /// What could not be found.
+        what: &'static str,
+    },
+}
+
+impl fmt::Display for GaitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Config { field, value } => write!(f, "{field} = {value}: out of range"),
+            Self::Senses { field, value } => write!(f, "{field} = {value}: must be finite"),
+            Self::Degenerate { what } => {
+                write!(f, "{what}: undefined for these fingertip positions")
+            }
+        }
+    }
+}
+
+impl core::error::Error for GaitError {}
