@@ -8,9 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-# Instructions for one three-finger tick: measured 7,240 (README.md); with
-# libm's sinf/cosf it was 26,520, so a slide back to f64 trig fails here.
-TICK_BUDGET=10000
+# Instructions for one three-finger servo tick: measured 8,760 (README.md); with
+# libm's sinf/cosf it was 28,040, so a slide back to f64 trig fails here.
+TICK_BUDGET=12000
 TOLERANCE=1e-5
 
 cargo build --release --quiet

@@ -18,20 +18,21 @@ pub fn start(syst: &mut SYST) {
     syst.enable_counter();
 }
 
-/// SysTick counts taken by `f` (the counter runs down and wraps at 2^24).
+/// SysTick counts taken by `f` (the counter runs down and wraps at 2^24),
+/// and what `f` returned.
 #[inline(never)]
-pub fn counts(f: impl FnOnce()) -> u32 {
+pub fn counts<T>(f: impl FnOnce() -> T) -> (u32, T) {
     let t0 = SYST::get_current();
-    f();
+    let out = f();
     let t1 = SYST::get_current();
-    t0.wrapping_sub(t1) & RELOAD
+    (t0.wrapping_sub(t1) & RELOAD, out)
 }
 
 /// Instructions per SysTick count, from a loop of known length:
 /// `CALIBRATION_LOOPS` passes of 8 `nop`s, a `subs` and a `bne`.
 pub fn calibrate() -> u32 {
     const CALIBRATION_LOOPS: u32 = 100_000;
-    let c = counts(|| {
+    let (c, ()) = counts(|| {
         // SAFETY: a register-only countdown loop; touches no memory.
         unsafe {
             core::arch::asm!(
@@ -50,7 +51,7 @@ pub fn calibrate() -> u32 {
 /// Instructions per call of `f` over `n` calls, less the loop's own cost
 /// (`baseline`, the same loop around a trivial body).
 pub fn per_call(ipc: u32, n: u32, body: impl Fn(u32), baseline: impl Fn(u32)) -> u32 {
-    let with = counts(|| (0..n).for_each(&body));
-    let without = counts(|| (0..n).for_each(&baseline));
+    let (with, ()) = counts(|| (0..n).for_each(&body));
+    let (without, ()) = counts(|| (0..n).for_each(&baseline));
     (with.saturating_sub(without) * ipc + n / 2) / n
 }

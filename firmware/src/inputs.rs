@@ -11,6 +11,9 @@
 //! line; finger 2 rolls about finger 1 (constant r, theta swept past its
 //! position, so the theta error wraps across +-pi).
 
+use twirl_core::finger::StanfordJplHandLayout;
+use twirl_core::spherical::SphericalSetpoint;
+
 /// Where a finger's spherical origin sits.
 #[derive(Clone, Copy)]
 pub enum Origin {
@@ -73,3 +76,24 @@ pub const FINGERS: [FingerInput; 3] = [
         damping: 2.0,
     },
 ];
+
+impl FingerInput {
+    /// The finger's spherical set point.
+    pub fn setpoint(&self) -> SphericalSetpoint {
+        SphericalSetpoint {
+            r_o: self.target[0],
+            theta_o: self.target[1],
+            phi_o: self.target[2],
+            bias: self.bias.into(),
+            stiffness: self.stiffness.into(),
+            damping: self.damping,
+        }
+    }
+}
+
+/// The three fingers' joint angles, rad: the default Stanford/JPL layout's
+/// nominal posture plus each finger's offset (added in f32).
+pub fn joint_angles() -> [[f32; 3]; 3] {
+    let nominal = StanfordJplHandLayout::default().nominal_joint_angles();
+    core::array::from_fn(|i| core::array::from_fn(|j| nominal[i][j] + FINGERS[i].q_offset[j]))
+}

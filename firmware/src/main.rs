@@ -1,8 +1,9 @@
 //! The servo's cost on a Cortex-M4F, measured under QEMU (mps2-an386).
 //!
-//! RTIC-style: `init` builds the resources once (hand geometry, joint
-//! states, set points); the tick is then a task that reads them and
-//! returns joint torques. Prints, by semihosting, the instruction counts of
+//! RTIC-style: `init` builds the resources once (the servo for the hand,
+//! joint states, set points); the tick, `twirl_servo`'s
+//! `ForceServo::tick`, is then a task that reads them and returns joint
+//! torques. Prints, by semihosting, the instruction counts of
 //! `sin_cos` (ours and libm's), of the tick's parts and of one three-finger
 //! tick, and the tick's torques with fixed decimals, then exits. `run.sh`
 //! compares the torques with `expected.txt` and the tick's count with its
@@ -18,6 +19,7 @@ use cortex_m_semihosting::{debug, hprintln};
 use nalgebra::Vector3;
 use panic_halt as _;
 use twirl_core::spherical::{SphericalFrame, spherical_force};
+use twirl_servo::force_servo::{ForceServoSetupError, ServoError};
 
 mod count;
 mod inputs;
@@ -39,7 +41,24 @@ fn main() -> ! {
     }
 }
 
-fn run(mut cp: cortex_m::Peripherals) -> Result<(), tick::TickError> {
+/// What can stop the harness (nothing, for the fixed inputs).
+enum Error {
+    Setup(ForceServoSetupError),
+    Servo(ServoError),
+    Kinematics(twirl_core::finger::KinematicsError),
+}
+
+impl core::fmt::Display for Error {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Setup(e) => write!(f, "servo setup: {e}"),
+            Self::Servo(e) => write!(f, "servo tick: {e}"),
+            Self::Kinematics(e) => write!(f, "kinematics: {e}"),
+        }
+    }
+}
+
+fn run(mut cp: cortex_m::Peripherals) -> Result<(), Error> {
     count::start(&mut cp.SYST);
     let ipc = count::calibrate();
     hprintln!("systick: {} instructions per count", ipc);
@@ -68,33 +87,27 @@ fn run(mut cp: cortex_m::Peripherals) -> Result<(), tick::TickError> {
     hprintln!("instructions sin_cos twirl: {}", ours);
     hprintln!("instructions sin_cos libm: {}", libm);
 
-    let res = tick::init();
-    let finger = &res.hand.fingers[1];
-    let q = black_box(res.q[1]);
-    let mut kin = None;
-    let fk = count::counts(|| kin = Some(black_box(finger.kinematics(&q))));
+    let res = tick::init().map_err(Error::Setup)?;
+    let finger = &res.servo.hand().fingers[1];
+    let q = black_box(res.input.joint_angles[1]);
+    let (fk, kin) = count::counts(|| black_box(finger.kinematics(&q)));
     hprintln!("instructions finger kinematics: {}", fk * ipc);
-    let Some(Ok(kin)) = kin else {
-        return Err(tick::TickError::Kinematics(
-            twirl_core::finger::KinematicsError::Overflow { field: "tip" },
-        ));
-    };
+    let kin = kin.map_err(Error::Kinematics)?;
     let frame = SphericalFrame::at(black_box(Vector3::new(0.0, -0.025, 0.0)));
-    let sph = count::counts(|| {
+    let velocity = black_box(Vector3::new(0.01, 0.0, 0.0));
+    let (sph, _) = count::counts(|| {
         black_box(spherical_force(
             &kin.tip,
-            &black_box(Vector3::new(0.01, 0.0, 0.0)),
+            &velocity,
             &frame,
-            &res.setpoints[1],
+            &res.setpoints[1].spherical,
         ))
-        .ok();
     });
     hprintln!("instructions spherical_force: {}", sph * ipc);
 
-    let mut torques = Ok([Vector3::zeros(); 3]);
-    let t = count::counts(|| torques = black_box(tick::tick(black_box(&res))));
+    let (t, torques) = count::counts(|| black_box(tick::tick(black_box(&res))));
     hprintln!("instructions tick: {}", t * ipc);
-    for (i, tau) in torques?.iter().enumerate() {
+    for (i, tau) in torques.map_err(Error::Servo)?.iter().enumerate() {
         hprintln!("torque {}: {:.9} {:.9} {:.9}", i, tau.x, tau.y, tau.z);
     }
     Ok(())

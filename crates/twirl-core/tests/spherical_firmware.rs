@@ -1,19 +1,22 @@
-//! The firmware harness's tick (firmware/src/tick.rs, compiled here on the
-//! host in f32) against an independent f64 evaluation of the same
-//! equations, and firmware/expected.txt against that f64 evaluation.
+//! The reference for the firmware harness: an independent f64 evaluation
+//! of the tick's equations on the harness's inputs (firmware/src/inputs.rs),
+//! which firmware/expected.txt must equal, and the core's f32 maths on the
+//! host held within 1e-5 N m of it.
 //!
+//! The firmware's tick is twirl-servo's `ForceServo::tick`: forward
+//! kinematics and Jacobian, J q_dot, eqs 14-19, a force limit (5 N by
+//! default; these inputs stay below it, checked here) and J^T F (eq 20).
 //! firmware/run.sh checks the torques QEMU prints against expected.txt
 //! within 1e-5 N m, so the Cortex-M4F result is held to f64 too. After
 //! changing the inputs or the hand, regenerate expected.txt with
 //! `TWIRL_BLESS=1 cargo test -p twirl-core --test spherical_firmware`.
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
-use twirl_core::finger::{FingerGeometry, HandGeometry, StanfordJplHandLayout};
+use twirl_core::finger::{FingerGeometry, HandGeometry};
+use twirl_core::spherical::{SphericalFrame, spherical_force};
 
 #[path = "../../../firmware/src/inputs.rs"]
 mod inputs;
-#[path = "../../../firmware/src/tick.rs"]
-mod tick;
 
 use inputs::{FINGERS, Origin};
 
@@ -73,15 +76,16 @@ fn spherical_force_f64(
     k_s * spherical - velocity * f64::from(f.damping)
 }
 
-/// The tick in f64: the torques of the three fingers, N m.
-fn tick_f64() -> [Vector3<f64>; 3] {
+/// The servo's default force limit (twirl-servo's `ServoConfig`), N.
+const MAX_FORCE_N: f64 = 5.0;
+
+/// The tick in f64: the fingertip forces (N) and torques (N m) of the
+/// three fingers.
+fn tick_f64() -> [(Vector3<f64>, Vector3<f64>); 3] {
     let hand = HandGeometry::default();
-    let nominal = StanfordJplHandLayout::default().nominal_joint_angles();
-    let kin: [(Vector3<f64>, Matrix3<f64>); 3] = core::array::from_fn(|i| {
-        // The firmware adds the offsets in f32; so does this.
-        let q = core::array::from_fn(|j| f64::from(nominal[i][j] + FINGERS[i].q_offset[j]));
-        kinematics_f64(&hand.fingers[i], &q)
-    });
+    let q = inputs::joint_angles();
+    let kin: [(Vector3<f64>, Matrix3<f64>); 3] =
+        core::array::from_fn(|i| kinematics_f64(&hand.fingers[i], &q[i].map(f64::from)));
     core::array::from_fn(|i| {
         let (tip, jacobian) = &kin[i];
         let origin = match FINGERS[i].origin {
@@ -89,22 +93,45 @@ fn tick_f64() -> [Vector3<f64>; 3] {
             Origin::Fingertip(j) => kin[j].0,
         };
         let velocity = jacobian * Vector3::from(FINGERS[i].q_dot.map(f64::from));
-        jacobian.tr_mul(&spherical_force_f64(tip, &velocity, &origin, &FINGERS[i]))
+        let force = spherical_force_f64(tip, &velocity, &origin, &FINGERS[i]);
+        (force, jacobian.tr_mul(&force))
     })
 }
 
-fn torque_lines(tau: &[Vector3<f64>; 3]) -> String {
-    tau.iter()
+/// The same tick with the core's f32 calls (what the servo calls).
+fn tick_f32() -> [Vector3<f32>; 3] {
+    let hand = HandGeometry::default();
+    let q = inputs::joint_angles();
+    let kin: [_; 3] = core::array::from_fn(|i| hand.fingers[i].kinematics(&q[i]).unwrap());
+    core::array::from_fn(|i| {
+        let f = &FINGERS[i];
+        let origin = match f.origin {
+            Origin::Point(p) => Vector3::from(p),
+            Origin::Fingertip(j) => kin[j].tip,
+        };
+        let setpoint = f.setpoint();
+        let velocity = kin[i].jacobian * Vector3::from(f.q_dot);
+        let out = spherical_force(
+            &kin[i].tip,
+            &velocity,
+            &SphericalFrame::at(origin),
+            &setpoint,
+        );
+        kin[i].joint_torques(&out.unwrap().force).unwrap()
+    })
+}
+
+fn torque_lines(tick: &[(Vector3<f64>, Vector3<f64>); 3]) -> String {
+    tick.iter()
         .enumerate()
-        .map(|(i, t)| format!("torque {i}: {:.9} {:.9} {:.9}\n", t.x, t.y, t.z))
+        .map(|(i, (_, t))| format!("torque {i}: {:.9} {:.9} {:.9}\n", t.x, t.y, t.z))
         .collect()
 }
 
 #[test]
 fn f32_tick_matches_f64_within_1e_5_nm() {
     let reference = tick_f64();
-    let ours = tick::tick(&tick::init()).unwrap();
-    for (i, (a, b)) in ours.iter().zip(&reference).enumerate() {
+    for (i, (a, (force, b))) in tick_f32().iter().zip(&reference).enumerate() {
         let diff = (v64(a) - b).amax();
         assert!(
             diff < TOLERANCE_NM,
@@ -112,6 +139,12 @@ fn f32_tick_matches_f64_within_1e_5_nm() {
         );
         // Torques of a servo's size: the comparison is not vacuous.
         assert!(b.amax() > 1e-3, "finger {i}: {b}");
+        // The servo's force limit stays inactive, as the reference assumes.
+        assert!(
+            force.norm() < MAX_FORCE_N,
+            "finger {i}: |F| = {}",
+            force.norm()
+        );
     }
 }
 
@@ -135,11 +168,8 @@ fn expected_txt_is_the_f64_evaluation() {
 #[test]
 fn reference_inputs_exercise_the_wrap() {
     let hand = HandGeometry::default();
-    let nominal = StanfordJplHandLayout::default().nominal_joint_angles();
-    let tip = |i: usize| {
-        let q = core::array::from_fn(|j| f64::from(nominal[i][j] + FINGERS[i].q_offset[j]));
-        kinematics_f64(&hand.fingers[i], &q).0
-    };
+    let q = inputs::joint_angles();
+    let tip = |i: usize| kinematics_f64(&hand.fingers[i], &q[i].map(f64::from)).0;
     let r = tip(1) - tip(2);
     let theta = r.y.atan2(r.x);
     assert!(
