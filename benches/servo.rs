@@ -1,6 +1,6 @@
 //! One servo tick of the three-finger spherical force servo (forward
 //! kinematics, Jacobian, origin, spherical error, K_s, damping, J^T), and
-//! the tendon layer's tension distribution behind it.
+//! the gait's update and the tendon layer's tension distribution around it.
 
 use std::hint::black_box;
 
@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 use twirl::core::finger::StanfordJplHandLayout;
 use twirl::core::spherical::SphericalSetpoint;
 use twirl::servo::force_servo::{FingerSetpoint, ForceServo, HandInput, Origin, ServoConfig};
+use twirl::servo::gait::{Gait, GaitConfig, Senses};
 use twirl::servo::tendon::FingerTendons;
 
 /// The pinch of the gait's travel phase: the thumb and finger 1 push toward
@@ -43,6 +44,20 @@ fn bench(c: &mut Criterion) {
     let setpoints = setpoints();
     c.bench_function("servo_tick_three_fingers", |b| {
         b.iter(|| servo.tick(black_box(&input), black_box(&setpoints)))
+    });
+    let pose = servo.sense(&input).expect("sense");
+    let senses = Senses::from_pose(&pose);
+    let config = GaitConfig {
+        fingertip_radius_m: layout.dimensions.fingertip_radius,
+        ..GaitConfig::default()
+    };
+    let gait = Gait::new(config, &senses).expect("gait");
+    c.bench_function("gait_update", |b| {
+        b.iter_batched_ref(
+            || gait,
+            |g| g.update(black_box(0.001), black_box(&senses)),
+            criterion::BatchSize::SmallInput,
+        )
     });
     let out = servo.tick(&input, &setpoints).expect("tick");
     let tendons = FingerTendons::default();

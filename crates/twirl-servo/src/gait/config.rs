@@ -95,6 +95,9 @@ pub struct GaitConfig {
     pub travel_time_s: f32,
     /// H's clearance beyond the bar's corners while it travels: 0.006.
     pub travel_clearance_m: f32,
+    /// The fraction of the travel over which H rises to the travel radius
+    /// (and, at the end, comes down from it): 0.25 (chosen).
+    pub travel_rise_fraction: f32,
     /// An extra roll of the pinch (Q about P, P's aim co-swept) over lift
     /// and travel, forward: 0.0 (the third spike needed none; the paper's
     /// workspace roll and the second spike's 40-50 degrees are this).
@@ -143,6 +146,7 @@ impl Default for GaitConfig {
             lift_distance_m: 0.006,
             travel_time_s: 0.5,
             travel_clearance_m: 0.006,
+            travel_rise_fraction: 0.25,
             travel_roll_rad: 0.0,
             approach_clearance_m: 0.004,
             landing_offset_m: 0.012,
@@ -170,7 +174,8 @@ impl GaitConfig {
 
     /// Checks every field against its range: lengths, forces, gains and
     /// times finite and >= 0 (sizes, rates and the regrasp angle > 0, the
-    /// angle below 180 degrees), `land_min_time_s <= land_max_time_s`, roles
+    /// angle below 180 degrees, the rise fraction at most 0.5),
+    /// `land_min_time_s <= land_max_time_s`, roles
     /// a permutation, the orientation finite.
     pub fn validate(&self) -> Result<(), GaitError> {
         let positive = [
@@ -199,6 +204,7 @@ impl GaitConfig {
             ("ramp_time_s", self.ramp_time_s),
             ("lift_distance_m", self.lift_distance_m),
             ("travel_clearance_m", self.travel_clearance_m),
+            ("travel_rise_fraction", self.travel_rise_fraction),
             ("travel_roll_rad", self.travel_roll_rad),
             ("approach_clearance_m", self.approach_clearance_m),
             ("landing_offset_m", self.landing_offset_m),
@@ -221,6 +227,12 @@ impl GaitConfig {
             return Err(GaitError::Config {
                 field: "regrasp_angle_rad",
                 value: self.regrasp_angle_rad,
+            });
+        }
+        if self.travel_rise_fraction > 0.5 {
+            return Err(GaitError::Config {
+                field: "travel_rise_fraction",
+                value: self.travel_rise_fraction,
             });
         }
         if self.land_min_time_s > self.land_max_time_s {

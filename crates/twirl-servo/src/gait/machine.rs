@@ -394,6 +394,7 @@ impl Gait {
                 from: r0,
                 to: end.r(),
                 peak: c.travel_radius_m(),
+                rise: c.travel_rise_fraction,
                 duration: d,
             },
             theta: Profile::Ramp {

@@ -17,11 +17,13 @@ pub(super) enum Profile {
     /// From `from` at `rate` per second, without end.
     Rate { from: f32, rate: f32 },
     /// From `from` to `to` over `duration` like a ramp, but raised to at
-    /// least `peak` over the middle: a radius that clears the bar's corners.
+    /// least `peak` over the middle, rising over the first `rise` of the
+    /// way and falling over the last: a radius that clears the corners.
     Bump {
         from: f32,
         to: f32,
         peak: f32,
+        rise: f32,
         duration: f32,
     },
 }
@@ -53,12 +55,16 @@ impl Profile {
                 from,
                 to,
                 peak,
+                rise,
                 duration,
             } => {
                 let s = progress(t, duration);
                 let base = from + (to - from) * smoothstep(s);
-                // Up over the first quarter, held, down over the last.
-                let raise = smoothstep((4.0 * s).min(4.0 * (1.0 - s)));
+                let raise = if rise > 0.0 {
+                    smoothstep((s / rise).min((1.0 - s) / rise))
+                } else {
+                    1.0
+                };
                 base + (peak - base).max(0.0) * raise
             }
         }
