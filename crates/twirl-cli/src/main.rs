@@ -5,6 +5,7 @@
 
 mod commands;
 mod error;
+mod figures;
 mod grasp_file;
 
 use std::process::ExitCode;
@@ -22,7 +23,8 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Evaluate one planar three-finger grasp (section 2, eqs 1-12): each
-    /// finger's force, force angle, friction angle and whether it sticks.
+    /// finger's force, force angle, friction angle and whether it sticks;
+    /// or draw the paper's Figure 2-2 or 2-3 (--figure).
     Statics(commands::statics::StaticsArgs),
     /// Summarise a log written by `twirl sim`: its channels, message counts,
     /// simulated duration and the run's summary.

@@ -1,38 +1,81 @@
-//! `twirl statics --grasp FILE [--json]`: one planar grasp, evaluated.
+//! `twirl statics --grasp FILE [--json]`: one planar grasp, evaluated;
+//! `twirl statics --figure 2-2|2-3`: the paper's Figures 2-2 and 2-3.
 
 use std::io::Write;
 use std::path::PathBuf;
 
-use clap::Args;
+use clap::{ArgGroup, Args, ValueEnum};
 use serde::Serialize;
 use twirl_core::statics::{ContactState, FingerForce, GraspSolution, SlideDirection, solve_grasp};
 
 use crate::error::CliError;
+use crate::figures::{self, bar::BarFigureArgs};
 use crate::grasp_file;
+
+/// Which of section 2's figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StaticsFigure {
+    /// Figure 2-2: force angles at fingers 1 and 2 against the force at finger 3.
+    #[value(name = "2-2")]
+    ForceAnglesVsF3,
+    /// Figure 2-3: force angles against the rotation beta about finger 2.
+    #[value(name = "2-3")]
+    ForceAnglesVsRotation,
+}
 
 /// Arguments of `twirl statics`.
 #[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["grasp", "figure"])))]
 pub struct StaticsArgs {
     /// The grasp, a TOML file: three [[contact]] tables (position in m, unit
     /// inward normal, mu) in the order finger 1, 2, 3, and a [load] table
     /// (f1r in N, finger 1's push toward finger 2; f3 = [x, y] in N, finger
     /// 3's force). See examples/grasp.toml.
     #[arg(long, value_name = "FILE")]
-    pub grasp: PathBuf,
-    /// Print one JSON object on stdout instead of the table.
-    #[arg(long)]
+    pub grasp: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of the table (with --grasp).
+    #[arg(long, conflicts_with = "figure")]
     pub json: bool,
+    /// Draw one of the paper's figures instead, for a parallel-edged bar:
+    /// writes figure-2-2.csv/.svg or figure-2-3.csv/.svg into --out-dir.
+    #[arg(long, value_enum)]
+    pub figure: Option<StaticsFigure>,
+    #[command(flatten)]
+    pub bar: BarFigureArgs,
+}
+
+/// Evaluates the grasp file, or draws the figure.
+pub fn run(args: &StaticsArgs) -> Result<(), CliError> {
+    match (&args.grasp, args.figure) {
+        (Some(path), _) => {
+            if let Some(flag) = args.bar.output.given() {
+                return Err(CliError::BadInput(format!(
+                    "{flag} is a setting of --figure, not of --grasp"
+                )));
+            }
+            evaluate(path, args.json)
+        }
+        (None, Some(which)) => {
+            let figure = match which {
+                StaticsFigure::ForceAnglesVsF3 => figures::figure_2_2::figure(&args.bar)?,
+                StaticsFigure::ForceAnglesVsRotation => figures::figure_2_3::figure(&args.bar)?,
+            };
+            figures::write_and_report(args.bar.output.dir(), &figure)
+        }
+        // clap's group requires one of the two.
+        (None, None) => Err(CliError::BadInput("need --grasp FILE or --figure".into())),
+    }
 }
 
 /// Reads the grasp, solves it and prints the report.
-pub fn run(args: &StaticsArgs) -> Result<(), CliError> {
-    let name = args.grasp.display().to_string();
-    let text = std::fs::read_to_string(&args.grasp)
+fn evaluate(path: &std::path::Path, as_json: bool) -> Result<(), CliError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::BadInput(format!("{name}: cannot read the file: {e}")))?;
     let grasp = grasp_file::parse(&text).map_err(|m| CliError::BadInput(format!("{name}: {m}")))?;
     let solution = solve_grasp(&grasp.contacts, &grasp.load)
         .map_err(|e| CliError::BadInput(format!("{name}: {e}")))?;
-    let out = if args.json {
+    let out = if as_json {
         json(&solution)?
     } else {
         table(&name, &solution)

@@ -1,0 +1,401 @@
+//! The paper's figures end to end: `twirl statics --figure 2-2|2-3` writes
+//! a CSV and an SVG; the CSV's numbers are checked against closed forms
+//! worked by hand below from the equilibrium equations.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn twirl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_twirl"))
+        .args(args)
+        .output()
+        .expect("run twirl")
+}
+
+/// A fresh, empty scratch directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("figures-cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs twirl with `--out-dir dir` appended, asserting success; returns stdout.
+fn draw(dir: &Path, args: &[&str]) -> String {
+    let mut all = args.to_vec();
+    all.extend(["--out-dir", dir.to_str().unwrap()]);
+    let out = twirl(&all);
+    assert!(out.status.success(), "{out:?}");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Csv {
+    fn read(path: &Path) -> Self {
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut lines = text
+            .lines()
+            .map(|l| l.split(',').map(String::from).collect::<Vec<_>>());
+        let header = lines.next().unwrap();
+        let rows: Vec<Vec<String>> = lines.collect();
+        assert!(rows.iter().all(|r| r.len() == header.len()));
+        Self { header, rows }
+    }
+    fn col(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
+    }
+    fn num(&self, row: &[String], name: &str) -> f64 {
+        let field = &row[self.col(name)];
+        field
+            .parse()
+            .unwrap_or_else(|_| panic!("{name} = {field:?}"))
+    }
+    fn text<'a>(&self, row: &'a [String], name: &str) -> &'a str {
+        &row[self.col(name)]
+    }
+}
+
+fn header_is(csv: &Csv, expected: &str) {
+    assert_eq!(csv.header.join(","), expected);
+}
+
+fn close(a: f64, b: f64, tolerance: f64, what: &str) {
+    assert!((a - b).abs() <= tolerance, "{what}: {a} vs {b}");
+}
+
+/// The SVG was written and is labelled.
+fn svg_has(path: &Path, texts: &[&str]) {
+    let svg = std::fs::read_to_string(path).unwrap();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..svg.len().min(80)]);
+    for t in texts {
+        assert!(svg.contains(t), "{} lacks {t:?}", path.display());
+    }
+}
+
+/// The number after `key` in `text` ("beta = 9.85 deg" -> 9.85).
+fn number_after(text: &str, key: &str) -> f64 {
+    let at = text
+        .find(key)
+        .unwrap_or_else(|| panic!("{key:?} in {text}"))
+        + key.len();
+    let digits: String = text[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == '-')
+        .collect();
+    digits.parse().unwrap()
+}
+
+/// Figures 2-2 and 2-3 by hand. Finger 2 at the origin on the bottom face
+/// (n = +y, t = -x), fingers 1 and 3 on the top face y = w (n = -y, t =
+/// +x); finger 1 at x1 = w tan(beta) (beta = 0 is directly opposite, and in
+/// Figure 2-3 finger 1 keeps pushing along the world line that makes beta
+/// with the normal). F3 = (t3, -n3) at (x3, w), with n3 = F cos(phi3), t3 =
+/// F sin(phi3). With r1 = (sin b, cos b) w / cos b and theta1 = (-cos b,
+/// sin b), F1 = -F1r r1^ + F1theta theta1; moment balance about finger 2:
+/// |r1| F1theta + (x3 (-n3) - w t3) = 0, so F1theta = M cos(b) / w with M =
+/// x3 n3 + w t3. Then F1.n = F1r cos b - F1theta sin b, F1.t = -F1r sin b -
+/// F1theta cos b, and F2 = -(F1 + F3) gives F2.n = F1r cos b - F1theta sin b
+/// + n3, F2.t = -F1r sin b - F1theta cos b + t3. Force angles atan2(t, n).
+struct BarByHand {
+    w: f64,
+    x3: f64,
+    f1r: f64,
+    phi3_deg: f64,
+}
+
+impl BarByHand {
+    /// (alpha1, alpha2) in degrees for F3 magnitude `f3` at rotation `beta_deg`.
+    fn angles(&self, f3: f64, beta_deg: f64) -> (f64, f64) {
+        let (b, p) = (beta_deg.to_radians(), self.phi3_deg.to_radians());
+        let (n3, t3) = (f3 * p.cos(), f3 * p.sin());
+        let f1_theta = (self.x3 * n3 + self.w * t3) * b.cos() / self.w;
+        let f1n = self.f1r * b.cos() - f1_theta * b.sin();
+        let f1t = -self.f1r * b.sin() - f1_theta * b.cos();
+        let (f2n, f2t) = (f1n + n3, f1t + t3);
+        (f1t.atan2(f1n).to_degrees(), f2t.atan2(f2n).to_degrees())
+    }
+}
+
+const BAR_HEADER: &str = "force_angle_1_deg,force_angle_2_deg,force_angle_3_deg,friction_angle_deg,state_1,state_2,state_3";
+
+#[test]
+fn figure_2_2_defaults_match_the_equilibrium_by_hand() {
+    let dir = scratch("2-2-defaults");
+    let stdout = draw(&dir, &["statics", "--figure", "2-2"]);
+    let csv_path = dir.join("figure-2-2.csv");
+    let svg_path = dir.join("figure-2-2.svg");
+    assert!(
+        stdout.contains(&format!("wrote {}", csv_path.display())),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains(&format!("wrote {}", svg_path.display())),
+        "{stdout}"
+    );
+    let csv = Csv::read(&csv_path);
+    header_is(
+        &csv,
+        &format!("f3_N,f3_normal_N,f3_tangential_N,{BAR_HEADER}"),
+    );
+    assert_eq!(csv.rows.len(), 201);
+    // Defaults: 4 cm bar, finger 3 12 mm from finger 1, F3 at -20 deg, F1r 1 N.
+    let bar = BarByHand {
+        w: 0.04,
+        x3: -0.012,
+        f1r: 1.0,
+        phi3_deg: -20.0,
+    };
+    let phi = 0.5f64.atan().to_degrees();
+    for (i, row) in csv.rows.iter().enumerate() {
+        let f3 = csv.num(row, "f3_N");
+        close(f3, 2.0 * i as f64 / 200.0, 1e-6, "F3 spacing");
+        let (a1, a2) = bar.angles(f3, 0.0);
+        close(csv.num(row, "force_angle_1_deg"), a1, 1e-3, "alpha1");
+        close(csv.num(row, "force_angle_2_deg"), a2, 1e-3, "alpha2");
+        close(
+            csv.num(row, "friction_angle_deg"),
+            phi,
+            1e-4,
+            "friction angle",
+        );
+        if f3 > 0.0 {
+            close(csv.num(row, "force_angle_3_deg"), -20.0, 1e-3, "alpha3");
+        }
+        let expected = if a1.abs() > phi + 1e-3 {
+            "slips"
+        } else if a1.abs() < phi - 1e-3 {
+            "sticks"
+        } else {
+            continue;
+        };
+        assert_eq!(csv.text(row, "state_1"), expected, "F3 = {f3}");
+        assert_eq!(csv.text(row, "state_2"), "sticks");
+    }
+    // Finger 1 reaches its cone where F3 (sin 20 + (12/40) cos 20) = 0.5 F1r.
+    let by_hand = 0.5 / (20f64.to_radians().sin() + 0.3 * 20f64.to_radians().cos());
+    let printed = number_after(&stdout, "finger 1 leaves its friction cone first, at F3 = ");
+    close(printed, by_hand, 1.5e-3, "where finger 1 slips");
+    svg_has(
+        &svg_path,
+        &[
+            "applied force at finger 3, F3 (N)",
+            "force angle (deg)",
+            "friction cone +-26.6 deg",
+            "finger 1",
+            "finger 2",
+        ],
+    );
+}
+
+/// Another bar: finger 3 on the other side of finger 1, pushing toward it.
+#[test]
+fn figure_2_2_with_other_settings() {
+    let dir = scratch("2-2-other");
+    draw(
+        &dir,
+        &[
+            "statics",
+            "--figure",
+            "2-2",
+            "--width",
+            "0.025",
+            "--x3",
+            "0.02",
+            "--f3-angle",
+            "35",
+            "--f1r",
+            "2",
+            "--mu",
+            "0.3",
+            "--f3-range",
+            "0.5,3",
+            "--samples",
+            "11",
+        ],
+    );
+    let csv = Csv::read(&dir.join("figure-2-2.csv"));
+    assert_eq!(csv.rows.len(), 11);
+    let bar = BarByHand {
+        w: 0.025,
+        x3: 0.02,
+        f1r: 2.0,
+        phi3_deg: 35.0,
+    };
+    for row in &csv.rows {
+        let f3 = csv.num(row, "f3_N");
+        let (a1, a2) = bar.angles(f3, 0.0);
+        close(csv.num(row, "force_angle_1_deg"), a1, 1e-3, "alpha1");
+        close(csv.num(row, "force_angle_2_deg"), a2, 1e-3, "alpha2");
+        let p = 35f64.to_radians();
+        close(csv.num(row, "f3_normal_N"), f3 * p.cos(), 1e-5, "F3.n");
+        close(csv.num(row, "f3_tangential_N"), f3 * p.sin(), 1e-5, "F3.t");
+    }
+    close(csv.num(&csv.rows[0], "f3_N"), 0.5, 1e-6, "first F3");
+    close(csv.num(&csv.rows[10], "f3_N"), 3.0, 1e-6, "last F3");
+}
+
+#[test]
+fn figure_2_3_defaults_match_the_rotation_by_hand() {
+    let dir = scratch("2-3-defaults");
+    let stdout = draw(&dir, &["statics", "--figure", "2-3"]);
+    let csv = Csv::read(&dir.join("figure-2-3.csv"));
+    header_is(&csv, &format!("beta_deg,finger1_x_m,slip_m,{BAR_HEADER}"));
+    assert_eq!(csv.rows.len(), 181);
+    let bar = BarByHand {
+        w: 0.04,
+        x3: -0.012,
+        f1r: 1.0,
+        phi3_deg: -20.0,
+    };
+    for (i, row) in csv.rows.iter().enumerate() {
+        let beta = csv.num(row, "beta_deg");
+        close(beta, 20.0 * i as f64 / 180.0, 1e-4, "beta spacing");
+        let (a1, a2) = bar.angles(1.2, beta);
+        close(csv.num(row, "force_angle_1_deg"), a1, 1e-3, "alpha1");
+        close(csv.num(row, "force_angle_2_deg"), a2, 1e-3, "alpha2");
+        // Eq. 13 with alpha1 = 0: finger 1 slides w tan(beta) along its face.
+        let slide = 0.04 * beta.to_radians().tan();
+        close(
+            csv.num(row, "finger1_x_m"),
+            slide,
+            1e-6,
+            "finger 1's contact",
+        );
+        close(csv.num(row, "slip_m"), slide, 1e-6, "eq 13");
+        close(csv.num(row, "force_angle_3_deg"), -20.0, 1e-3, "alpha3");
+    }
+    // Finger 1 sticks again where alpha1(beta) = atan(mu): bisect by hand.
+    let phi = 0.5f64.atan().to_degrees();
+    let (mut lo, mut hi) = (0.0, 20.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if bar.angles(1.2, mid).0 > phi {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let printed = number_after(&stdout, "back inside its friction cone at beta = ");
+    close(printed, lo, 6e-3, "stopping rotation");
+    assert!((5.0..15.0).contains(&lo), "{lo}");
+    svg_has(
+        &dir.join("figure-2-3.svg"),
+        &[
+            "rotation of the bar about finger 2, beta (deg)",
+            "force angle (deg)",
+            "friction cone",
+            "finger 1 sticks again",
+        ],
+    );
+}
+
+/// Runs twirl and expects exit code 2 with one stderr line containing `says`.
+fn refused(args: &[&str], says: &[&str]) {
+    let out = twirl(args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {out:?}");
+    assert!(out.stdout.is_empty(), "{args:?}");
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr:?}");
+    assert!(stderr.starts_with("error: "), "{stderr}");
+    assert!(!stderr.contains("panicked"));
+    for s in says {
+        assert!(stderr.contains(s), "{args:?}: {stderr:?} lacks {s:?}");
+    }
+}
+
+#[test]
+fn an_unwritable_out_dir_exits_2_with_one_line() {
+    let dir = scratch("unwritable");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "not a directory").unwrap();
+    let under = file.join("sub");
+    for out_dir in [file.to_str().unwrap(), under.to_str().unwrap()] {
+        refused(
+            &["statics", "--figure", "2-2", "--out-dir", out_dir],
+            &["--out-dir", out_dir],
+        );
+    }
+}
+
+#[test]
+fn bad_flag_values_exit_2_naming_flag_and_value() {
+    let dir = scratch("bad-values");
+    let d = dir.to_str().unwrap();
+    let s = |extra: &[&'static str]| {
+        let mut a = vec!["statics", "--out-dir", d];
+        a.extend_from_slice(extra);
+        a
+    };
+    refused(&s(&["--figure", "2-2", "--mu=-1"]), &["--mu = -1"]);
+    refused(
+        &s(&["--figure", "2-2", "--samples", "1"]),
+        &["--samples = 1"],
+    );
+    refused(
+        &s(&["--figure", "2-2", "--x3", "0.5"]),
+        &["--x3 = 0.5", "on its face"],
+    );
+    refused(&s(&["--figure", "2-2", "--width", "0"]), &["--width = 0"]);
+    refused(&s(&["--figure", "2-2", "--f1r", "0"]), &["--f1r = 0"]);
+    refused(
+        &s(&["--figure", "2-2", "--f3-angle", "95"]),
+        &["--f3-angle = 95"],
+    );
+    refused(
+        &s(&["--figure", "2-2", "--f3-range", "1,1"]),
+        &["--f3-range = 1,1"],
+    );
+    refused(
+        &s(&["--figure", "2-2", "--f3", "1"]),
+        &["--f3 is a setting of figure 2-3"],
+    );
+    refused(
+        &s(&["--figure", "2-3", "--beta-end", "60"]),
+        &["--beta-end = 60", "runs off its face at beta = 45.0 deg"],
+    );
+    refused(&s(&["--figure", "2-3", "--f3=-1"]), &["--f3 = -1"]);
+    // Nothing was written by any of them.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+}
+
+#[test]
+fn figure_and_grasp_are_exclusive() {
+    let grasp = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/grasp.toml");
+    let out = twirl(&[
+        "statics",
+        "--figure",
+        "2-2",
+        "--grasp",
+        grasp.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    // Figure settings need --figure.
+    let out = twirl(&["statics", "--grasp", grasp.to_str().unwrap(), "--mu", "0.3"]);
+    assert_eq!(out.status.code(), Some(2));
+    refused(
+        &[
+            "statics",
+            "--grasp",
+            grasp.to_str().unwrap(),
+            "--out-dir",
+            "x",
+        ],
+        &["--out-dir is a setting of --figure"],
+    );
+    let out = twirl(&["statics", "--figure", "2-2", "--json"]);
+    assert_eq!(out.status.code(), Some(2));
+    // An unknown figure is a usage error too.
+    assert_eq!(
+        twirl(&["statics", "--figure", "4-2"]).status.code(),
+        Some(2)
+    );
+}
