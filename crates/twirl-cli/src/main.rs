@@ -29,6 +29,10 @@ enum Command {
     /// Summarise a log written by `twirl sim`: its channels, message counts,
     /// simulated duration and the run's summary.
     Info(commands::info::InfoArgs),
+    /// Draw the paper's Figure 4-2 or 4-3 (section 4, eqs 21-22): the force
+    /// a cylindrical fingertip actually applies when the contact is not
+    /// where the servo assumes.
+    Errors(commands::errors::ErrorsArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +40,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Statics(args) => commands::statics::run(&args),
         Command::Info(args) => commands::info::run(&args),
+        Command::Errors(args) => commands::errors::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,8 @@
-//! The paper's figures end to end: `twirl statics --figure 2-2|2-3` writes
-//! a CSV and an SVG; the CSV's numbers are checked against closed forms
-//! worked by hand below from the equilibrium equations.
+//! The paper's figures end to end: `twirl statics --figure 2-2|2-3` and
+//! `twirl errors --figure 4-2|4-3` write a CSV and an SVG; the CSV's numbers
+//! are checked against closed forms worked by hand below, from the
+//! equilibrium equations (Figures 2-2, 2-3) and from tau = J^T F written out
+//! joint by joint for the thumb (Figures 4-2, 4-3).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -298,6 +300,222 @@ fn figure_2_3_defaults_match_the_rotation_by_hand() {
     );
 }
 
+/// Figures 4-2 and 4-3 by hand, for the default thumb at q = (0, t, -t)
+/// pressing F_d = +y. World: joint 1's axis is the distal direction d = -z,
+/// joints 2 and 3 turn about +x, the pad faces n = +y, and d x n = +x. The
+/// middle link (length m = 0.05) points along c d + s n (c = cos t, s =
+/// sin t), joint 3 to the assumed contact is l_f = 0.05 along d, and the
+/// actual contact at l, theta_c on radius r is joint 3 + l d + r (cos
+/// theta_c n + sin theta_c x). With tau_i = axis_i . ((p - joint_i) x F):
+///   joint 3: r cos(th) Fz + l Fy = l_f
+///   joint 2: (m s + r cos(th)) Fz + (m c + l) Fy = m c + l_f
+///   joint 1: (m s + r cos(th)) Fx - r sin(th) Fy = 0
+/// (right-hand sides: the same torques for F_d at the assumed contact).
+/// Joint 2 minus joint 3 gives s Fz + c Fy = c, so
+///   Fz = cot(t) (1 - Fy),  Fy = (l_f - r cos(th) cot t) / (l - r cos(th) cot t),
+///   Fx = r sin(th) Fy / (m s + r cos(th)).
+/// At l = l_f: Fy = 1, Fz = 0, the force is F_d bar a sideways part.
+fn thumb_force(t_deg: f64, r: f64, l: f64, theta_deg: f64) -> [f64; 3] {
+    let (m, lf) = (0.05, 0.05);
+    let (s, c) = t_deg.to_radians().sin_cos();
+    let (st, ct) = theta_deg.to_radians().sin_cos();
+    let cot = c / s;
+    let fy = (lf - r * ct * cot) / (l - r * ct * cot);
+    [r * st * fy / (m * s + r * ct), fy, cot * (1.0 - fy)]
+}
+
+const ERRORS_HEADER: &str = "theta_c_deg,l_f_m,status,force_x_N,force_y_N,force_z_N,magnitude_ratio,along_angle_deg,around_angle_deg,condition";
+
+/// Checks an `ok` row of Figure 4-2/4-3 against [`thumb_force`].
+fn check_thumb_row(csv: &Csv, row: &[String], t_deg: f64, r: f64) {
+    let l = csv.num(row, "l_f_m");
+    let theta = csv.num(row, "theta_c_deg");
+    let f = thumb_force(t_deg, r, l, theta);
+    let condition = csv.num(row, "condition");
+    let scale = 2e-5 * condition * (1.0 + f[1].abs());
+    let what = format!("l = {l}, theta_c = {theta}");
+    close(
+        csv.num(row, "force_x_N"),
+        f[0],
+        scale,
+        &format!("Fx at {what}"),
+    );
+    close(
+        csv.num(row, "force_y_N"),
+        f[1],
+        scale,
+        &format!("Fy at {what}"),
+    );
+    close(
+        csv.num(row, "force_z_N"),
+        f[2],
+        scale,
+        &format!("Fz at {what}"),
+    );
+    let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+    close(csv.num(row, "magnitude_ratio"), norm, scale, "ratio");
+    // u = +y, v = d = -z (toward the fingertip's end), w = v x u = +x.
+    let along = (-f[2]).atan2(f[1]).to_degrees();
+    let around = f[0].atan2(f[1].hypot(f[2])).to_degrees();
+    let angle_tolerance = 1e-2 * condition;
+    close(
+        csv.num(row, "along_angle_deg"),
+        along,
+        angle_tolerance,
+        &format!("along at {what}"),
+    );
+    close(
+        csv.num(row, "around_angle_deg"),
+        around,
+        angle_tolerance,
+        &format!("around at {what}"),
+    );
+}
+
+#[test]
+fn figure_4_2_defaults_match_the_joint_torques_by_hand() {
+    let dir = scratch("4-2-defaults");
+    let stdout = draw(&dir, &["errors", "--figure", "4-2"]);
+    let csv = Csv::read(&dir.join("figure-4-2.csv"));
+    header_is(&csv, ERRORS_HEADER);
+    assert_eq!(csv.rows.len(), 121);
+    let mut singular = 0;
+    for (i, row) in csv.rows.iter().enumerate() {
+        let l = csv.num(row, "l_f_m");
+        close(l, 0.06 * i as f64 / 120.0, 1e-7, "l spacing");
+        assert_eq!(csv.num(row, "theta_c_deg"), 0.0);
+        match csv.text(row, "status") {
+            "ok" => check_thumb_row(&csv, row, 45.0, 0.005),
+            "singular" => {
+                // The pad line crosses the line through joints 2 and 3 at
+                // l = r cot(t) = 5 mm, where J' is singular.
+                assert!((l - 0.005).abs() < 0.0035, "{l}");
+                assert!(csv.num(row, "condition") > 30.0);
+                assert!(csv.text(row, "force_y_N").is_empty());
+                singular += 1;
+            }
+            other => panic!("status {other}"),
+        }
+    }
+    assert!(singular >= 1);
+    // At the assumed contact the force is F_d: Fy = 1, Fz = 0.
+    let nominal = &csv.rows[100];
+    close(csv.num(nominal, "force_y_N"), 1.0, 1e-5, "Fy at l_f");
+    close(csv.num(nominal, "force_z_N"), 0.0, 1e-5, "Fz at l_f");
+    assert!(stdout.contains("convergent"), "{stdout}");
+    close(
+        number_after(&stdout, "singular point at l_f = "),
+        5.0,
+        0.01,
+        "singular point",
+    );
+    svg_has(
+        &dir.join("figure-4-2.svg"),
+        &[
+            "contact position along the fingertip, l_f (mm)",
+            "force tilt along the fingertip (deg)",
+            "force tilt round the fingertip (deg)",
+            "|F_a| / |F_d|",
+            "friction cone",
+            "theta_c = 0 deg",
+        ],
+    );
+}
+
+/// Joint 3 bent back past a right angle: the divergent pattern.
+#[test]
+fn figure_4_2_divergent_posture() {
+    let dir = scratch("4-2-divergent");
+    let stdout = draw(
+        &dir,
+        &[
+            "errors",
+            "--figure",
+            "4-2",
+            "--posture",
+            "0,120,-120",
+            "--r-f",
+            "0",
+            "--l-f-range",
+            "0.02,0.06",
+            "--samples",
+            "9",
+        ],
+    );
+    assert!(stdout.contains("divergent"), "{stdout}");
+    let csv = Csv::read(&dir.join("figure-4-2.csv"));
+    assert_eq!(csv.rows.len(), 9);
+    for row in &csv.rows {
+        assert_eq!(csv.text(row, "status"), "ok");
+        check_thumb_row(&csv, row, 120.0, 0.0);
+        // r = 0: the normal force is F_d l_f / l, and beyond l_f the tilt
+        // points toward the tip (away from the assumed contact).
+        let l = csv.num(row, "l_f_m");
+        close(csv.num(row, "force_y_N"), 0.05 / l, 1e-4, "F_d l_f / l");
+        if l > 0.051 {
+            assert!(csv.num(row, "along_angle_deg") > 0.0);
+        }
+    }
+}
+
+#[test]
+fn figure_4_3_at_the_nominal_length_the_force_is_f_d() {
+    let dir = scratch("4-3");
+    let stdout = draw(
+        &dir,
+        &[
+            "errors",
+            "--figure",
+            "4-3",
+            "--l-f",
+            "0.05,0.03",
+            "--samples",
+            "24",
+        ],
+    );
+    let csv = Csv::read(&dir.join("figure-4-3.csv"));
+    header_is(&csv, ERRORS_HEADER);
+    assert_eq!(csv.rows.len(), 48);
+    for (i, row) in csv.rows.iter().enumerate() {
+        assert_eq!(csv.text(row, "status"), "ok");
+        close(
+            csv.num(row, "theta_c_deg"),
+            -180.0 + 15.0 * (i % 24) as f64,
+            1e-3,
+            "theta_c spacing",
+        );
+        check_thumb_row(&csv, row, 45.0, 0.005);
+        let l = csv.num(row, "l_f_m");
+        if (l - 0.05).abs() < 1e-9 {
+            close(csv.num(row, "force_y_N"), 1.0, 1e-5, "Fy at l_f");
+            close(csv.num(row, "force_z_N"), 0.0, 1e-5, "Fz at l_f");
+        } else {
+            // Nearer the base, the same torques push harder.
+            assert!(csv.num(row, "magnitude_ratio") > 1.5);
+        }
+    }
+    // theta_c = 0, the pad, at l_f: offset along F_d's own line, so F_a = F_d.
+    let pad = &csv.rows[12];
+    assert!(csv.num(pad, "theta_c_deg").abs() < 1e-3);
+    for (name, expected) in [("force_x_N", 0.0), ("force_y_N", 1.0), ("force_z_N", 0.0)] {
+        close(csv.num(pad, name), expected, 1e-5, name);
+    }
+    assert!(
+        stdout.contains("at l_f = 50 mm the force stays within 8.1 deg of F_d"),
+        "{stdout}"
+    );
+    svg_has(
+        &dir.join("figure-4-3.svg"),
+        &[
+            "contact angle round the fingertip from the pad, theta_c (deg)",
+            "force tilt along the fingertip (deg)",
+            "l_f = 50 mm",
+            "l_f = 30 mm",
+            "friction cone",
+        ],
+    );
+}
+
 /// Runs twirl and expects exit code 2 with one stderr line containing `says`.
 fn refused(args: &[&str], says: &[&str]) {
     let out = twirl(args);
@@ -323,6 +541,10 @@ fn an_unwritable_out_dir_exits_2_with_one_line() {
             &["statics", "--figure", "2-2", "--out-dir", out_dir],
             &["--out-dir", out_dir],
         );
+        refused(
+            &["errors", "--figure", "4-3", "--out-dir", out_dir],
+            &["--out-dir", out_dir],
+        );
     }
 }
 
@@ -332,6 +554,11 @@ fn bad_flag_values_exit_2_naming_flag_and_value() {
     let d = dir.to_str().unwrap();
     let s = |extra: &[&'static str]| {
         let mut a = vec!["statics", "--out-dir", d];
+        a.extend_from_slice(extra);
+        a
+    };
+    let e = |extra: &[&'static str]| {
+        let mut a = vec!["errors", "--out-dir", d];
         a.extend_from_slice(extra);
         a
     };
@@ -363,6 +590,26 @@ fn bad_flag_values_exit_2_naming_flag_and_value() {
         &["--beta-end = 60", "runs off its face at beta = 45.0 deg"],
     );
     refused(&s(&["--figure", "2-3", "--f3=-1"]), &["--f3 = -1"]);
+    refused(
+        &e(&["--figure", "4-2", "--r-f=-0.001"]),
+        &["--r-f = -0.001"],
+    );
+    refused(
+        &e(&["--figure", "4-2", "--force", "0,0,0"]),
+        &["--force = 0,0,0"],
+    );
+    refused(
+        &e(&["--figure", "4-2", "--force", "0,0,1"]),
+        &["--force = 0,0,1", "along the fingertip"],
+    );
+    refused(
+        &e(&["--figure", "4-3", "--theta-c", "0"]),
+        &["--theta-c is a setting of figure 4-2"],
+    );
+    refused(
+        &e(&["--figure", "4-3", "--l-f", "0.05,inf"]),
+        &["--l-f = inf"],
+    );
     // Nothing was written by any of them.
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
 }
@@ -394,6 +641,7 @@ fn figure_and_grasp_are_exclusive() {
     let out = twirl(&["statics", "--figure", "2-2", "--json"]);
     assert_eq!(out.status.code(), Some(2));
     // An unknown figure is a usage error too.
+    assert_eq!(twirl(&["errors", "--figure", "2-2"]).status.code(), Some(2));
     assert_eq!(
         twirl(&["statics", "--figure", "4-2"]).status.code(),
         Some(2)

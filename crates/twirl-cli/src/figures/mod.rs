@@ -2,7 +2,10 @@
 //!
 //! - Figure 2-2, force angles at fingers 1 and 2 against the force at
 //!   finger 3 ([`figure_2_2`]), and Figure 2-3, against the rotation beta
-//!   ([`figure_2_3`]), for a parallel-edged bar ([`bar`]).
+//!   ([`figure_2_3`]), for a parallel-edged bar ([`bar`]);
+//! - Figure 4-2, the actual force direction along the fingertip
+//!   ([`figure_4_2`]), and Figure 4-3, around it ([`figure_4_3`]), for the
+//!   default hand's thumb ([`fingertip`]).
 //!
 //! The numbers come from twirl-core; this module only chooses the
 //! settings (flags, documented where they are declared), samples, and
@@ -11,6 +14,9 @@
 pub mod bar;
 pub mod figure_2_2;
 pub mod figure_2_3;
+pub mod figure_4_2;
+pub mod figure_4_3;
+pub mod fingertip;
 pub mod plot;
 
 use std::fmt::Display;
@@ -24,7 +30,8 @@ use crate::error::CliError;
 #[derive(Debug, Args)]
 pub struct OutputArgs {
     /// Samples along the figure's x axis (each figure has its own default,
-    /// fine enough for a smooth line: 201 for 2-2, 181 for 2-3).
+    /// fine enough for a smooth line: 201 for 2-2, 181 for 2-3, 121 for
+    /// 4-2, 72 round the fingertip for 4-3).
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
     /// The directory for figure-N-M.csv and figure-N-M.svg (default: the
@@ -190,6 +197,11 @@ pub fn parse_pair(text: &str) -> Result<[f32; 2], String> {
     parse_numbers(text)
 }
 
+/// clap parser for "A,B,C" (three numbers).
+pub fn parse_triple(text: &str) -> Result<[f32; 3], String> {
+    parse_numbers(text)
+}
+
 fn parse_numbers<const N: usize>(text: &str) -> Result<[f32; N], String> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     let wrong = || format!("need {N} numbers separated by commas");
@@ -218,9 +230,10 @@ mod tests {
     #[test]
     fn number_lists() {
         assert_eq!(parse_pair("0, 2.5"), Ok([0.0, 2.5]));
+        assert_eq!(parse_triple("0,45,-45"), Ok([0.0, 45.0, -45.0]));
         assert!(parse_pair("1").is_err());
         assert!(parse_pair("1,x").is_err());
-        assert!(parse_pair("1,inf").is_err());
+        assert!(parse_triple("1,2,inf").is_err());
     }
 
     #[test]
