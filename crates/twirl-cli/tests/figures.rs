@@ -198,7 +198,9 @@ fn figure_2_2_defaults_match_the_equilibrium_by_hand() {
     );
 }
 
-/// Another bar: finger 3 on the other side of finger 1, pushing toward it.
+/// Another bar: finger 1 off the line through finger 2 (which is Figure
+/// 2-3's geometry at beta = atan(x1 / w)), finger 3 on the other side of it,
+/// pushing toward it; negative values as separate arguments.
 #[test]
 fn figure_2_2_with_other_settings() {
     let dir = scratch("2-2-other");
@@ -210,6 +212,8 @@ fn figure_2_2_with_other_settings() {
             "2-2",
             "--width",
             "0.025",
+            "--x1",
+            "-0.005",
             "--x3",
             "0.02",
             "--f3-angle",
@@ -234,7 +238,7 @@ fn figure_2_2_with_other_settings() {
     };
     for row in &csv.rows {
         let f3 = csv.num(row, "f3_N");
-        let (a1, a2) = bar.angles(f3, 0.0);
+        let (a1, a2) = bar.angles(f3, (-0.005f64 / 0.025).atan().to_degrees());
         close(csv.num(row, "force_angle_1_deg"), a1, 1e-3, "alpha1");
         close(csv.num(row, "force_angle_2_deg"), a2, 1e-3, "alpha2");
         let p = 35f64.to_radians();

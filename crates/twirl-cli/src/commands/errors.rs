@@ -19,6 +19,7 @@ pub enum ErrorsFigure {
 
 /// Arguments of `twirl errors`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct ErrorsArgs {
     /// The figure to draw: figure-4-2.csv/.svg or figure-4-3.csv/.svg.
     #[arg(long, value_enum)]

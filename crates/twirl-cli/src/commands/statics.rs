@@ -26,6 +26,7 @@ pub enum StaticsFigure {
 /// Arguments of `twirl statics`.
 #[derive(Debug, Args)]
 #[command(group(ArgGroup::new("input").required(true).args(["grasp", "figure"])))]
+#[command(allow_negative_numbers = true)]
 pub struct StaticsArgs {
     /// The grasp, a TOML file: three [[contact]] tables (position in m, unit
     /// inward normal, mu) in the order finger 1, 2, 3, and a [load] table

@@ -24,6 +24,12 @@ use super::plot::{Panel, Series};
 use super::{Csv, OutputArgs, check, deg, finite, friction};
 use crate::error::CliError;
 
+/// The largest bar dimension accepted, m (larger ones are typos, and
+/// overflow the face geometry in f32 long before they mean anything).
+pub const MAX_LENGTH_M: f32 = 10.0;
+/// The largest force accepted, N.
+pub const MAX_FORCE_N: f32 = 1e6;
+
 /// The settings of Figures 2-2 and 2-3.
 #[derive(Debug, Args)]
 #[command(next_help_heading = "Figure 2-2 and 2-3 settings (with --figure)")]
@@ -87,7 +93,7 @@ pub struct BarFigureArgs {
     pub f3_angle: f32,
     /// Figure 2-2 only: F3's magnitude runs from START to END, N [default:
     /// 0,2; with the other defaults finger 1 leaves its cone at 0.8 N].
-    #[arg(long, value_name = "START,END", value_parser = super::parse_pair, conflicts_with = "grasp")]
+    #[arg(long, value_name = "START,END", value_parser = super::parse_pair, allow_hyphen_values = true, conflicts_with = "grasp")]
     pub f3_range: Option<[f32; 2]>,
     /// Figure 2-3 only: F3's magnitude, N, fixed on the bar while it turns
     /// [default: 1.2, one and a half times what makes finger 1 slip].
@@ -123,13 +129,18 @@ impl BarFigureArgs {
     /// Checks the flags and places the fingers.
     pub fn grasp(&self) -> Result<BarGrasp, CliError> {
         let width = finite("--width", self.width)?;
-        check("--width", width, width > 0.0, "the bar's width must be > 0")?;
+        check(
+            "--width",
+            width,
+            width > 0.0 && width <= MAX_LENGTH_M,
+            &format!("the bar's width must be > 0 and at most {MAX_LENGTH_M} m"),
+        )?;
         let length = finite("--face-length", self.face_length)?;
         check(
             "--face-length",
             length,
-            length > 0.0,
-            "the face's length must be > 0",
+            length > 0.0 && length <= MAX_LENGTH_M,
+            &format!("the face's length must be > 0 and at most {MAX_LENGTH_M} m"),
         )?;
         let half = 0.5 * length;
         for (flag, x) in [("--x1", self.x1), ("--x3", self.x3)] {
@@ -148,8 +159,8 @@ impl BarFigureArgs {
         check(
             "--f1r",
             f1r,
-            f1r > 0.0,
-            "finger 1 must push toward finger 2: F1r > 0",
+            f1r > 0.0 && f1r <= MAX_FORCE_N,
+            &format!("finger 1 must push toward finger 2: 0 < F1r <= {MAX_FORCE_N} N"),
         )?;
         let angle = finite("--f3-angle", self.f3_angle)?;
         check(

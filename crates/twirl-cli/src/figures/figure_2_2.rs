@@ -3,7 +3,9 @@
 
 use twirl_core::statics::{Finger, f3_sweep};
 
-use super::bar::{ANGLE_COLUMNS, BarFigureArgs, angle_row, force_angle_panel, leaves_cone};
+use super::bar::{
+    ANGLE_COLUMNS, BarFigureArgs, MAX_FORCE_N, angle_row, force_angle_panel, leaves_cone,
+};
 use super::plot::{Marker, Plot};
 use super::{Csv, Figure, check, only_for, samples};
 use crate::error::CliError;
@@ -23,8 +25,8 @@ pub fn figure(args: &BarFigureArgs) -> Result<Figure, CliError> {
     check(
         "--f3-range",
         &shown,
-        start >= 0.0 && end >= 0.0 && start != end,
-        "need two different magnitudes >= 0 (N)",
+        [start, end].iter().all(|f| (0.0..=MAX_FORCE_N).contains(f)) && start != end,
+        &format!("need two different magnitudes from 0 to {MAX_FORCE_N} N"),
     )?;
     let n = samples(args.output.samples, DEFAULT_SAMPLES)?;
     let dir = bar.f3_direction;

@@ -6,7 +6,7 @@
 
 use twirl_core::statics::{GraspLoad, SlipRotationModel, rotation_sweep};
 
-use super::bar::{ANGLE_COLUMNS, BarFigureArgs, angle_row, force_angle_panel};
+use super::bar::{ANGLE_COLUMNS, BarFigureArgs, MAX_FORCE_N, angle_row, force_angle_panel};
 use super::plot::{Marker, Plot};
 use super::{Csv, Figure, check, deg, finite, only_for, samples};
 use crate::error::CliError;
@@ -26,8 +26,8 @@ pub fn figure(args: &BarFigureArgs) -> Result<Figure, CliError> {
     check(
         "--f3",
         f3,
-        f3 >= 0.0,
-        "finger 3's force magnitude must be >= 0 (N)",
+        (0.0..=MAX_FORCE_N).contains(&f3),
+        &format!("finger 3's force magnitude must be from 0 to {MAX_FORCE_N} N"),
     )?;
     let beta_end_deg = finite("--beta-end", args.beta_end.unwrap_or(DEFAULT_BETA_END_DEG))?;
     check(

@@ -5,7 +5,7 @@
 
 use twirl_core::contact::{ContactLocation, StabilityClass};
 
-use super::fingertip::{COLUMNS, FingertipArgs, SweepLines, list};
+use super::fingertip::{COLUMNS, FingertipArgs, MAX_LENGTH_M, SweepLines, list};
 use super::plot::{Marker, Plot};
 use super::{Csv, Figure, check, deg, only_for, samples};
 use crate::error::CliError;
@@ -22,8 +22,8 @@ pub fn figure(args: &FingertipArgs) -> Result<Figure, CliError> {
     check(
         "--l-f-range",
         format!("{start},{end}"),
-        start != end,
-        "need two different lengths (m)",
+        start != end && start.abs() <= MAX_LENGTH_M && end.abs() <= MAX_LENGTH_M,
+        &format!("need two different lengths within +-{MAX_LENGTH_M} m"),
     )?;
     let thetas = args.theta_c.clone().unwrap_or_else(|| vec![0.0]);
     list(

@@ -3,7 +3,7 @@
 //! lengths l_f. The direction stays close to F_d; the magnitude grows
 //! toward the base (a shorter lever for the same joint 3 torque).
 
-use super::fingertip::{COLUMNS, FingertipArgs, SweepLines, list};
+use super::fingertip::{COLUMNS, FingertipArgs, MAX_LENGTH_M, SweepLines, list};
 use super::plot::Plot;
 use super::{Csv, Figure, only_for, samples};
 use crate::error::CliError;
@@ -19,7 +19,12 @@ pub fn figure(args: &FingertipArgs) -> Result<Figure, CliError> {
     only_for("--theta-c", &args.theta_c, "4-2", "4-3")?;
     let tip = args.fingertip()?;
     let lengths = args.l_f.clone().unwrap_or_else(|| DEFAULT_LENGTHS.to_vec());
-    list("--l-f", &lengths, |_| true, "must be a finite length (m)")?;
+    list(
+        "--l-f",
+        &lengths,
+        |l| l.abs() <= MAX_LENGTH_M,
+        &format!("must be a length within +-{MAX_LENGTH_M} m"),
+    )?;
     let n = samples(args.output.samples, DEFAULT_SAMPLES)?;
 
     let mut csv = Csv::new(&COLUMNS);

@@ -23,9 +23,17 @@ use nalgebra::Vector3;
 use twirl_core::contact::{ContactError, ForceErrorAnalysis, ForceSample};
 use twirl_core::finger::{StanfordJplDimensions, StanfordJplHandLayout};
 
+use super::bar::MAX_FORCE_N;
 use super::plot::{Panel, Series};
 use super::{Csv, OutputArgs, check, deg, finite, friction};
 use crate::error::CliError;
+
+/// The largest fingertip radius accepted, m.
+pub const MAX_RADIUS_M: f32 = 0.1;
+/// The largest |l_f| accepted, m: well past any fingertip.
+pub const MAX_LENGTH_M: f32 = 1.0;
+/// The most lines (theta_c values or l_f circles) in one figure.
+pub const MAX_LINES: usize = 12;
 
 /// The settings of Figures 4-2 and 4-3.
 #[derive(Debug, Args)]
@@ -50,7 +58,7 @@ pub struct FingertipArgs {
     pub mu: f32,
     /// Figure 4-2 only: contacts along the fingertip from START to END,
     /// l_f in m from joint 3 [default: 0,0.06, the whole fingertip].
-    #[arg(long = "l-f-range", value_name = "START,END", value_parser = super::parse_pair)]
+    #[arg(long = "l-f-range", value_name = "START,END", value_parser = super::parse_pair, allow_hyphen_values = true)]
     pub l_f_range: Option<[f32; 2]>,
     /// Figure 4-2 only: theta_c of the lines of contacts, deg from the pad
     /// [default: 0, "along the bottom of the finger"].
@@ -64,7 +72,12 @@ pub struct FingertipArgs {
     /// Figure 4-3 only: l_f of each circle of contacts round the
     /// fingertip, m [default: 0.02,0.03,0.04,0.05,0.06; the servo assumes
     /// 0.05].
-    #[arg(long = "l-f", value_name = "M,...", value_delimiter = ',')]
+    #[arg(
+        long = "l-f",
+        value_name = "M,...",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
     pub l_f: Option<Vec<f32>>,
     #[command(flatten)]
     pub output: OutputArgs,
@@ -90,8 +103,8 @@ impl FingertipArgs {
         check(
             "--r-f",
             r_f,
-            r_f >= 0.0,
-            "the fingertip radius must be >= 0 (m)",
+            (0.0..=MAX_RADIUS_M).contains(&r_f),
+            &format!("the fingertip radius must be from 0 to {MAX_RADIUS_M} m"),
         )?;
         let mu = friction("--mu", self.mu)?;
         let layout = StanfordJplHandLayout {
@@ -111,8 +124,8 @@ impl FingertipArgs {
         check(
             "--force",
             shown(self.force),
-            desired > 0.0,
-            "the desired force must not be zero",
+            desired > 0.0 && desired <= MAX_FORCE_N,
+            &format!("the desired force must be non-zero and at most {MAX_FORCE_N} N"),
         )?;
         let analysis = ForceErrorAnalysis::new(&thumb, &q, &force)
             .map_err(|e| CliError::BadInput(format!("--posture = {}: {e}", shown(self.posture))))?;
@@ -221,7 +234,12 @@ impl Fingertip {
                     line.push((x, f64::NAN));
                 }
             }
-            Err(e) => return Err(CliError::BadInput(e.to_string())),
+            Err(e) => {
+                return Err(CliError::BadInput(format!(
+                    "contact at l_f = {} m, theta_c = {theta} deg: {e}",
+                    c.length
+                )));
+            }
         }
         Ok(())
     }
@@ -264,7 +282,7 @@ impl Fingertip {
     }
 }
 
-/// A list flag's values, each checked by `ok`.
+/// A list flag's values (1 to [`MAX_LINES`] of them), each checked by `ok`.
 pub fn list(
     flag: &str,
     values: &[f32],
@@ -275,8 +293,8 @@ pub fn list(
     check(
         flag,
         shown.join(","),
-        !values.is_empty(),
-        "need at least one value",
+        (1..=MAX_LINES).contains(&values.len()),
+        &format!("need 1 to {MAX_LINES} values"),
     )?;
     for &v in values {
         check(flag, v, v.is_finite() && ok(v), why)?;

@@ -243,6 +243,74 @@ mod tests {
         assert_eq!(csv.text, "a,b\n1.5,\n");
     }
 
+    use proptest::prelude::*;
+
+    /// Mostly in `lo..hi`, sometimes any f32 at all (NaN, inf, huge, tiny).
+    fn near(lo: f32, hi: f32) -> impl Strategy<Value = f32> {
+        prop_oneof![9 => lo..hi, 1 => proptest::num::f32::ANY]
+    }
+
+    fn output(samples: usize) -> OutputArgs {
+        OutputArgs {
+            samples: Some(samples),
+            out_dir: None,
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// No setting of Figures 2-2 and 2-3 panics: each is refused with a
+        /// message or gives a figure that renders.
+        #[test]
+        fn bar_figures_never_panic(
+            (width, face_length, x1, x3) in (near(0.0, 0.1), near(0.0, 0.3), near(-0.05, 0.05), near(-0.05, 0.05)),
+            (mu, f1r, f3_angle) in (near(0.0, 2.0), near(0.0, 5.0), near(-95.0, 95.0)),
+            (f3_start, f3_end, f3, beta_end) in (near(0.0, 5.0), near(0.0, 5.0), near(0.0, 5.0), near(-60.0, 60.0)),
+            samples in 2usize..12,
+        ) {
+            let args = bar::BarFigureArgs {
+                width, face_length, x1, x3, mu, f1r, f3_angle,
+                f3_range: Some([f3_start, f3_end]),
+                f3: None,
+                beta_end: None,
+                output: output(samples),
+            };
+            if let Ok(f) = figure_2_2::figure(&args) {
+                prop_assert!(plot::render_svg(&f.plot).is_ok());
+            }
+            let args = bar::BarFigureArgs { f3_range: None, f3: Some(f3), beta_end: Some(beta_end), ..args };
+            if let Ok(f) = figure_2_3::figure(&args) {
+                prop_assert!(plot::render_svg(&f.plot).is_ok());
+            }
+        }
+
+        /// Nor does any setting of Figures 4-2 and 4-3.
+        #[test]
+        fn fingertip_figures_never_panic(
+            posture in proptest::array::uniform3(near(-180.0, 180.0)),
+            force in proptest::array::uniform3(near(-2.0, 2.0)),
+            (r_f, mu) in (near(0.0, 0.02), near(0.0, 2.0)),
+            (l0, l1, theta) in (near(-0.02, 0.08), near(-0.02, 0.08), near(-180.0, 180.0)),
+            samples in 2usize..12,
+        ) {
+            let args = fingertip::FingertipArgs {
+                posture, force, r_f, mu,
+                l_f_range: Some([l0, l1]),
+                theta_c: Some(vec![theta]),
+                l_f: None,
+                output: output(samples),
+            };
+            if let Ok(f) = figure_4_2::figure(&args) {
+                prop_assert!(plot::render_svg(&f.plot).is_ok());
+            }
+            let args = fingertip::FingertipArgs { l_f_range: None, theta_c: None, l_f: Some(vec![l0, l1]), ..args };
+            if let Ok(f) = figure_4_3::figure(&args) {
+                prop_assert!(plot::render_svg(&f.plot).is_ok());
+            }
+        }
+    }
+
     #[test]
     fn bad_values_name_the_flag() {
         let e = friction("--mu", -1.0).unwrap_err().to_string();

@@ -152,7 +152,11 @@ where
         // A log axis labels every 1..9 of a decade otherwise, overprinting.
         mesh.y_labels(5);
     }
-    mesh.x_desc(plot.x_label.as_str())
+    let x_tick = |v: &f64| tick_label(*v, x_hi - x_lo);
+    let y_tick = |v: &f64| tick_label(*v, if panel.log_y { v.abs() } else { y_hi - y_lo });
+    mesh.x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
+        .x_desc(plot.x_label.as_str())
         .y_desc(panel.y_label.as_str())
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
@@ -174,6 +178,10 @@ where
         }
     }
     for (i, m) in plot.markers.iter().enumerate() {
+        // plotters' pixel mapping overflows i32 far outside the axes.
+        if !(x_lo..=x_hi).contains(&m.x) {
+            continue;
+        }
         let c = marker_colour(i);
         let drawn = chart
             .draw_series(LineSeries::new(
@@ -190,7 +198,7 @@ where
     for (i, series) in panel.series.iter().enumerate() {
         let c = colour(i);
         let mut first = true;
-        for piece in pieces(&series.points) {
+        for piece in pieces(&series.points, panel.log_y) {
             let drawn = chart
                 .draw_series(LineSeries::new(piece, c.stroke_width(2)))
                 .map_err(drawing)?;
@@ -263,11 +271,26 @@ fn legend_corner(
     best.0
 }
 
-/// The runs of finite points, NaN ones dropped as breaks.
-fn pieces(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+/// A tick label with as many decimals as an axis spanning `span` needs;
+/// plotters' own printer overflows on very small or large values.
+fn tick_label(v: f64, span: f64) -> String {
+    if !v.is_finite() {
+        return String::new();
+    }
+    if !(1e-4..=1e6).contains(&span) || v.abs() >= 1e6 {
+        return format!("{v:.2e}");
+    }
+    let decimals = (1.0 - span.log10().floor()).clamp(0.0, 5.0) as usize;
+    // + 0.0 turns -0 into 0.
+    format!("{:.*}", decimals, v + 0.0)
+}
+
+/// The runs of drawable points: NaN ones (and y <= 0 on a log axis) are
+/// dropped as breaks.
+fn pieces(points: &[(f64, f64)], log_y: bool) -> Vec<Vec<(f64, f64)>> {
     let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
     for &(x, y) in points {
-        if x.is_finite() && y.is_finite() {
+        if x.is_finite() && y.is_finite() && (!log_y || y > 0.0) {
             if let Some(last) = out.last_mut() {
                 last.push((x, y));
             }
@@ -347,15 +370,28 @@ mod tests {
 
     #[test]
     fn nan_points_break_a_line() {
-        let p = pieces(&[
-            (0.0, 1.0),
-            (1.0, f64::NAN),
-            (2.0, 2.0),
-            (3.0, 3.0),
-            (4.0, f64::NAN),
-        ]);
+        let p = pieces(
+            &[
+                (0.0, 1.0),
+                (1.0, f64::NAN),
+                (2.0, 2.0),
+                (3.0, 3.0),
+                (4.0, f64::NAN),
+            ],
+            false,
+        );
         assert_eq!(p, vec![vec![(0.0, 1.0)], vec![(2.0, 2.0), (3.0, 3.0)]]);
-        assert!(pieces(&[(0.0, f64::NAN)]).is_empty());
+        assert!(pieces(&[(0.0, f64::NAN)], false).is_empty());
+        assert_eq!(pieces(&[(0.0, 1.0), (1.0, 0.0), (2.0, 2.0)], true).len(), 2);
+    }
+
+    #[test]
+    fn tick_labels_fit_the_axis() {
+        assert_eq!(tick_label(20.0, 60.0), "20");
+        assert_eq!(tick_label(0.25, 2.0), "0.2");
+        assert_eq!(tick_label(-0.0, 2.0), "0.0");
+        assert_eq!(tick_label(5.0e-6, 1e-5), "5.00e-6");
+        assert_eq!(tick_label(3.0e9, 1e10), "3.00e9");
     }
 
     #[test]
