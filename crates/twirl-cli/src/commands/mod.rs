@@ -1,5 +1,5 @@
 //! One module per subcommand.
 
-pub mod info;
 pub mod errors;
+pub mod info;
 pub mod statics;
