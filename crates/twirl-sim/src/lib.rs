@@ -14,6 +14,7 @@ pub mod hold;
 pub mod rng;
 pub mod scene;
 pub mod sensors;
+pub mod simulation;
 
 pub use bar_section::{BarSection, BarShape};
 pub use bar_truth::BarTracker;
@@ -27,3 +28,4 @@ pub use hand_setup::{Elbow, HandSetup};
 pub use hold::{PinchGains, PinchHold};
 pub use scene::{BarPose, Scene};
 pub use sensors::JointSensors;
+pub use simulation::{HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary};

@@ -1,0 +1,417 @@
+//! The closed loop: a controller at its own rate, physics at the fixed
+//! step, and the ground-truth record of what the bar did.
+//!
+//! The controller ([`HandController`]) sees only [`JointSensors`] and its
+//! own clock; it reports where it is in its gait ([`Progress`]) so that the
+//! record can be cut per regrasp. Everything in [`RegraspRecord`] and
+//! [`Summary`] is ground truth, measured for the summary and the tests.
+//!
+//! Per regrasp: the bar's rotation about its long axis; the rotation of the
+//! slip phase (the Figure 2-3 phase, while the controller says so) next to
+//! twirl-core's eq 13 prediction for it, computed at the phase's start
+//! from the contacts and forces measured there (finger 1 the pusher,
+//! finger 2 the fixed finger, finger 3 the disturbance, as the controller
+//! labels them); how far each fingertip slid on the bar during that phase
+//! (the integral of its contact's slip speed) and which slid most.
+
+use std::time::Instant;
+
+use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+use twirl_core::statics::{FaceContact, GraspLoad, predict_slip_rotation};
+
+use crate::bar_truth::BarTracker;
+use crate::config::SimConfig;
+use crate::config_error::ConfigError;
+use crate::contact_truth::FingerContact;
+use crate::failure::{Failure, FailureLimits, FailureMonitor};
+use crate::scene::Scene;
+use crate::sensors::JointSensors;
+
+/// Slide below which no finger counts as having slipped in a phase, m.
+pub const SLIP_THRESHOLD_M: f32 = 5e-4;
+
+/// Section 2's labels of the three fingers in a slip phase (hand finger
+/// indices).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SlipLabels {
+    /// Finger 1: pushes along the line toward the fixed finger.
+    pub pusher: usize,
+    /// Finger 2: the fixed finger, the pivot.
+    pub fixed: usize,
+    /// Finger 3: the disturbance.
+    pub disturbance: usize,
+}
+
+/// Where a controller is in its gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Progress {
+    /// Regrasps begun (the current one's index; 0 before the first).
+    pub regrasp: u32,
+    /// In the slip phase, with its labels.
+    pub slip_phase: Option<SlipLabels>,
+}
+
+/// A controller of the hand: joint sensors in, joint torques out.
+pub trait HandController {
+    /// Its period, s (run every round(period / dt) physics steps).
+    fn period_s(&self) -> f32;
+    /// One tick at simulated time `time_s`: joint torques, N m (thumb
+    /// first, joint 1 first). An error stops the run.
+    fn update(&mut self, time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String>;
+    /// Where it is in its gait; a static hold never leaves regrasp 0.
+    fn progress(&self) -> Progress {
+        Progress::default()
+    }
+}
+
+/// Ground truth of one regrasp.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RegraspRecord {
+    /// Index (1 for the first).
+    pub index: u32,
+    /// Start and end, simulated s.
+    pub start_s: f64,
+    /// End, simulated s.
+    pub end_s: f64,
+    /// Rotation of the bar about its long axis over the regrasp, degrees.
+    pub rotation_deg: f64,
+    /// Rotation during the slip phase, degrees (0 if it had none).
+    pub slip_phase_rotation_deg: f64,
+    /// Eq 13's prediction for the slip phase, degrees, or why there is
+    /// none.
+    pub predicted_slip_rotation_deg: Result<f32, String>,
+    /// Section 2's labels in the slip phase, if it had one.
+    pub labels: Option<SlipLabels>,
+    /// How far each fingertip slid on the bar during the slip phase, m.
+    pub slide_m: [f32; 3],
+    /// The finger that slid most, if any slid more than
+    /// [`SLIP_THRESHOLD_M`].
+    pub slipped_finger: Option<usize>,
+    /// The bar's centre at the end, relative to its start, m.
+    pub position_m: [f32; 3],
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Completed regrasps.
+    pub regrasps: Vec<RegraspRecord>,
+    /// The failure that ended the run, if any.
+    pub failure: Option<Failure>,
+    /// Total rotation about the long axis, degrees, unwrapped.
+    pub rotation_deg: f64,
+    /// Whole half-revolutions turned.
+    pub half_revolutions: u32,
+    /// Distance of the bar's centre from its start, m.
+    pub translation_m: f32,
+    /// Net translation per revolution, m (translation / revolutions, once
+    /// the bar has turned at least one).
+    pub translation_per_revolution_m: Option<f32>,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// Wall time of the stepping, s.
+    pub wall_time_s: f64,
+}
+
+impl Summary {
+    /// Physics steps per wall-clock second.
+    pub fn steps_per_s(&self) -> f64 {
+        if self.wall_time_s > 0.0 {
+            self.steps as f64 / self.wall_time_s
+        } else {
+            0.0
+        }
+    }
+
+    /// Simulated seconds per wall-clock second.
+    pub fn real_time_factor(&self) -> f64 {
+        if self.wall_time_s > 0.0 {
+            self.sim_time_s / self.wall_time_s
+        } else {
+            0.0
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Open {
+    index: u32,
+    start_s: f64,
+    start_rotation: f64,
+    slip_start_rotation: Option<f64>,
+    slip_rotation: f64,
+    prediction: Result<f32, String>,
+    labels: Option<SlipLabels>,
+    slide_m: [f32; 3],
+}
+
+/// The closed loop.
+pub struct Simulation<C> {
+    scene: Scene,
+    controller: C,
+    tracker: BarTracker,
+    monitor: FailureMonitor,
+    period_steps: u64,
+    open: Open,
+    records: Vec<RegraspRecord>,
+    failure: Option<Failure>,
+    wall_time_s: f64,
+}
+
+impl<C: HandController> Simulation<C> {
+    /// Builds the scene of `config` (validating it) around `controller`.
+    pub fn new(
+        config: &SimConfig,
+        controller: C,
+        limits: FailureLimits,
+    ) -> Result<Self, ConfigError> {
+        let scene = Scene::new(config)?;
+        let period = controller.period_s();
+        if !(period.is_finite() && period > 0.0) {
+            return Err(ConfigError::new(
+                "controller.period_s",
+                period,
+                "must be finite and > 0",
+            ));
+        }
+        let period_steps = ((period / config.physics.dt_s).round() as u64).max(1);
+        let tracker = BarTracker::new(&scene.bar_pose());
+        Ok(Self {
+            scene,
+            controller,
+            tracker,
+            monitor: FailureMonitor::new(limits),
+            period_steps,
+            open: Open {
+                index: 0,
+                start_s: 0.0,
+                start_rotation: 0.0,
+                slip_start_rotation: None,
+                slip_rotation: 0.0,
+                prediction: Err("no slip phase".into()),
+                labels: None,
+                slide_m: [0.0; 3],
+            },
+            records: Vec::new(),
+            failure: None,
+            wall_time_s: 0.0,
+        })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &C {
+        &self.controller
+    }
+
+    /// The tracker of the bar.
+    pub fn tracker(&self) -> &BarTracker {
+        &self.tracker
+    }
+
+    /// The failure, once one happened.
+    pub fn failure(&self) -> Option<&Failure> {
+        self.failure.as_ref()
+    }
+
+    /// Completed regrasps.
+    pub fn regrasps(&self) -> &[RegraspRecord] {
+        &self.records
+    }
+
+    /// One physics step (the controller first when due). Does nothing
+    /// after a failure.
+    pub fn step(&mut self) {
+        if self.failure.is_some() {
+            return;
+        }
+        let started = Instant::now();
+        let time = self.scene.time_s();
+        if self.scene.steps().is_multiple_of(self.period_steps) {
+            match self.controller.update(time, &self.scene.joint_sensors()) {
+                Ok(tau) if tau.iter().flatten().all(|t| t.is_finite()) => {
+                    self.scene.set_joint_torques(&tau)
+                }
+                Ok(_) => {
+                    return self
+                        .fail_diverged(time, "controller returned a non-finite torque".into());
+                }
+                Err(e) => return self.fail_diverged(time, format!("controller error: {e}")),
+            }
+        }
+        self.scene.step();
+        let pose = self.scene.bar_pose();
+        self.tracker.update(&pose);
+        let contacts = self.scene.contacts();
+        self.record(&contacts);
+        self.failure = self
+            .monitor
+            .check(self.scene.time_s(), &pose, &contacts, &self.tracker);
+        self.wall_time_s += started.elapsed().as_secs_f64();
+    }
+
+    fn fail_diverged(&mut self, time_s: f64, detail: String) {
+        self.failure = Some(Failure {
+            mode: crate::failure::FailureMode::Diverged,
+            time_s,
+            detail,
+        });
+    }
+
+    fn record(&mut self, contacts: &[FingerContact; 3]) {
+        let progress = self.controller.progress();
+        let rotation = self.tracker.rotation();
+        let time = self.scene.time_s();
+        if progress.regrasp != self.open.index {
+            if self.open.index > 0 {
+                self.close(time, rotation);
+            }
+            self.open = Open {
+                index: progress.regrasp,
+                start_s: time,
+                start_rotation: rotation,
+                slip_start_rotation: None,
+                slip_rotation: 0.0,
+                prediction: Err("no slip phase".into()),
+                labels: None,
+                slide_m: [0.0; 3],
+            };
+        }
+        match (progress.slip_phase, self.open.slip_start_rotation) {
+            (Some(labels), None) => {
+                self.open.slip_start_rotation = Some(rotation);
+                self.open.labels = Some(labels);
+                self.open.prediction = self.predict(labels, contacts);
+            }
+            (Some(_), Some(start)) => {
+                self.open.slip_rotation = rotation - start;
+                let dt = self.scene.dt_s();
+                for (slide, c) in self.open.slide_m.iter_mut().zip(contacts) {
+                    if c.touching {
+                        *slide += c.slip_velocity.norm() * dt;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn close(&mut self, time: f64, rotation: f64) {
+        let o = &self.open;
+        let slipped_finger = (0..3)
+            .filter(|&f| o.slide_m[f] > SLIP_THRESHOLD_M)
+            .max_by(|&a, &b| o.slide_m[a].total_cmp(&o.slide_m[b]));
+        let p = self.scene.bar_pose().position - self.tracker.start();
+        self.records.push(RegraspRecord {
+            index: o.index,
+            start_s: o.start_s,
+            end_s: time,
+            rotation_deg: (rotation - o.start_rotation).to_degrees(),
+            slip_phase_rotation_deg: o.slip_rotation.to_degrees(),
+            predicted_slip_rotation_deg: o.prediction.clone(),
+            labels: o.labels,
+            slide_m: o.slide_m,
+            slipped_finger,
+            position_m: [p.x, p.y, p.z],
+        });
+    }
+
+    /// Eq 13 for the grasp as measured now, in the bar's frame.
+    fn predict(&self, labels: SlipLabels, contacts: &[FingerContact; 3]) -> Result<f32, String> {
+        let pose = self.scene.bar_pose();
+        let inverse = pose.rotation.inverse();
+        let to_bar = |p: &Vector3<f32>| {
+            let b = inverse * (p - pose.position);
+            Vector2::new(b.x, b.y)
+        };
+        let vertices: Vec<Vector2<f32>> = self
+            .scene
+            .section()
+            .vertices()
+            .iter()
+            .map(|v| Vector2::new(v[0], v[1]))
+            .collect();
+        let mu = self.scene.config().hand.friction;
+        let order = [labels.pusher, labels.fixed, labels.disturbance];
+        let mut grasp = Vec::with_capacity(3);
+        for &f in &order {
+            let c = contacts.get(f).ok_or("finger index out of range")?;
+            if !c.touching {
+                return Err(format!(
+                    "finger {f} is not touching at the slip phase's start"
+                ));
+            }
+            grasp.push(
+                FaceContact::on_polygon(&vertices, to_bar(&c.point), mu[f], 2e-3)
+                    .map_err(|e| format!("finger {f}: {e:?}"))?,
+            );
+        }
+        let grasp = [grasp[0], grasp[1], grasp[2]];
+        // F1r: the pusher's force along the line toward the fixed finger;
+        // F3: the disturbance's force, both in the bar's frame.
+        let [p1, p2] = [
+            to_bar(&contacts[labels.pusher].point),
+            to_bar(&contacts[labels.fixed].point),
+        ];
+        let line = (p2 - p1)
+            .try_normalize(1e-9)
+            .ok_or("pusher and fixed finger coincide")?;
+        let f1 = inverse * contacts[labels.pusher].force;
+        let f3 = inverse * contacts[labels.disturbance].force;
+        let load = GraspLoad {
+            f1r: Vector2::new(f1.x, f1.y).dot(&line),
+            f3: Vector2::new(f3.x, f3.y),
+        };
+        predict_slip_rotation(&grasp, &load)
+            .map(|r| r.beta.to_degrees())
+            .map_err(|e| format!("{e:?}"))
+    }
+
+    /// Runs until `seconds` of simulated time have passed, a failure, or
+    /// `regrasps` regrasps completed.
+    pub fn run(&mut self, seconds: f64, regrasps: usize) -> Summary {
+        let end = self.scene.time_s() + seconds;
+        while self.failure.is_none() && self.scene.time_s() < end && self.records.len() < regrasps {
+            self.step();
+        }
+        self.summary()
+    }
+
+    /// The record so far.
+    pub fn summary(&self) -> Summary {
+        let rotation_deg = self.tracker.rotation().to_degrees();
+        let translation_m = (self.scene.bar_pose().position - self.tracker.start()).norm();
+        let revolutions = rotation_deg.abs() / 360.0;
+        Summary {
+            regrasps: self.records.clone(),
+            failure: self.failure.clone(),
+            rotation_deg,
+            half_revolutions: (rotation_deg.abs() / 180.0).floor() as u32,
+            translation_m,
+            translation_per_revolution_m: (revolutions >= 1.0)
+                .then(|| translation_m / revolutions as f32),
+            sim_time_s: self.scene.time_s(),
+            steps: self.scene.steps(),
+            wall_time_s: self.wall_time_s,
+        }
+    }
+}
+
+/// The Jacobian-transpose pinch as a controller, ticking every physics
+/// step: it never regrasps.
+impl HandController for crate::hold::PinchHold {
+    fn period_s(&self) -> f32 {
+        1e-3
+    }
+
+    fn update(&mut self, _time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+        Ok(self.torques(sensors))
+    }
+}
