@@ -141,6 +141,10 @@ pub struct HandConfig {
     /// Standard deviation of a seeded random placement error in the
     /// twirling plane, along each face, m (0: none).
     pub placement_noise_m: f32,
+    /// Whether links 1 and 2 collide with the bar (the bar touching them is
+    /// the "collision" failure). Off, they pass through it, as in the
+    /// third planar spike, where only the distal capsule collided.
+    pub link_collisions: bool,
     /// Mass of links 1, 2, 3 (the same for every finger), kg.
     pub link_mass_kg: [f32; 3],
     /// Viscous damping of every joint, N m s/rad. Set on purpose: rapier's
@@ -165,6 +169,7 @@ impl Default for HandConfig {
             contacts: None,
             placement_offset_m: [[0.0; 3]; 3],
             placement_noise_m: 0.0,
+            link_collisions: true,
             link_mass_kg: [0.03, 0.02, 0.01],
             joint_damping_nms: 1e-3,
             joint_armature_kgm2: 1e-5,

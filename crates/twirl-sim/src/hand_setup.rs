@@ -19,10 +19,11 @@ use crate::rng::SplitMix64;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Elbow {
-    /// The layout's own choice: flexed for the planar stand-in (its
-    /// fingers curl toward the bar, keeping the middle joints away from
-    /// one another), extended (bent back) for Stanford/JPL, as twirl-core's
-    /// default hand.
+    /// The layout's own choice: extended (bent back) for both. For
+    /// Stanford/JPL it is twirl-core's default hand; for the planar
+    /// stand-in it was measured: with flexed elbows the finger brought
+    /// round hit the bar with its middle link during the gait's travel,
+    /// and the first regrasp turned 16 degrees against 49 extended.
     #[default]
     Auto,
     /// Curled toward the pad.
@@ -165,11 +166,9 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         .map_err(|e| layout_error(&e))?,
     };
 
-    let elbow = match (h.elbow, h.layout) {
-        (crate::hand_setup::Elbow::Flexed, _) | (Elbow::Auto, HandLayoutKind::Planar) => {
-            ElbowBranch::Flexed
-        }
-        (Elbow::Extended, _) | (Elbow::Auto, HandLayoutKind::StanfordJpl) => ElbowBranch::Extended,
+    let elbow = match h.elbow {
+        Elbow::Flexed => ElbowBranch::Flexed,
+        Elbow::Extended | Elbow::Auto => ElbowBranch::Extended,
     };
     let mut initial_joint_angles = [[0.0; 3]; 3];
     for i in 0..3 {

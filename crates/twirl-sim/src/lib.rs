@@ -15,6 +15,7 @@ pub mod rng;
 pub mod scene;
 pub mod sensors;
 pub mod simulation;
+pub mod twirl_controller;
 
 pub use bar_section::{BarSection, BarShape};
 pub use bar_truth::BarTracker;
@@ -29,3 +30,4 @@ pub use hold::{PinchGains, PinchHold};
 pub use scene::{BarPose, Scene};
 pub use sensors::JointSensors;
 pub use simulation::{HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary};
+pub use twirl_controller::{TwirlController, WristGains};

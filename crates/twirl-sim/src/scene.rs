@@ -188,6 +188,7 @@ impl Scene {
             if j < 2 {
                 let c = ColliderBuilder::capsule_from_endpoints(Vector::ZERO, link, LINK_RADIUS_M)
                     .mass(h.link_mass_kg[j])
+                    .sensor(!h.link_collisions)
                     .friction(0.5)
                     .restitution(0.0);
                 link_colliders.push(world.insert_collider(c, Some(body)));
