@@ -363,3 +363,46 @@ fn range_errors() {
     let tight = a.with_max_condition(2.0).unwrap();
     assert!(tight.actual_force(&ContactLocation::assumed(&g)).is_err());
 }
+
+/// Section 4's analysis has no length scale of its own: a finger scaled by
+/// s (every length, the base too) applies the same force at the scaled
+/// contact, its singular point scales by s and its sensitivity (1/m) by
+/// 1/s. Checked up to fingers far larger than f32 can invert naively
+/// (det J' ~ s^3 overflows near s = 1e12).
+#[test]
+fn the_analysis_is_scale_free() {
+    let (thumb, q, normal) = default_thumb();
+    let reference = ForceErrorAnalysis::new(&thumb, &q, &normal).unwrap();
+    let r_f = thumb.fingertip_radius;
+    let at = |length| ContactLocation::on_fingertip(&thumb, length, 0.3);
+    let f_ref = reference.actual_force(&at(0.055)).unwrap().force;
+    let l_ref = reference.singular_point(0.0, r_f).unwrap().unwrap();
+    let s_ref = reference.stability(0.0, r_f).unwrap().sensitivity;
+    for s in [1e-3f32, 1e3, 1e9, 1e15, 1e19] {
+        let mut g = thumb;
+        g.base_position *= s;
+        for j in &mut g.joints {
+            j.link *= s;
+        }
+        g.distal_length *= s;
+        g.fingertip_radius *= s;
+        let a = ForceErrorAnalysis::new(&g, &q, &normal).unwrap();
+        let c = ContactLocation {
+            length: 0.055 * s,
+            angle: 0.3,
+            radius: r_f * s,
+        };
+        let f = a.actual_force(&c).unwrap().force;
+        assert!(
+            (f - f_ref).norm() < 1e-4 * f_ref.norm(),
+            "s = {s}: {f} vs {f_ref}"
+        );
+        let l = a.singular_point(0.0, r_f * s).unwrap().unwrap();
+        assert!((l / s - l_ref).abs() < 1e-5 * l_ref, "s = {s}: {l}");
+        let sensitivity = a.stability(0.0, r_f * s).unwrap().sensitivity;
+        assert!(
+            (sensitivity * s - s_ref).abs() < 1e-4 * s_ref.abs(),
+            "s = {s}: {sensitivity}"
+        );
+    }
+}

@@ -54,8 +54,13 @@ fn force_from_torques(
     if condition > max_condition {
         return Err(singular);
     }
-    let inverse = actual_jacobian.transpose().try_inverse().ok_or(singular)?;
-    let force = inverse * torques;
+    // LU with pivoting rather than an inverse: the inverse's determinant
+    // overflows f32 for fingers far larger than a hand's, LU does not.
+    let force = actual_jacobian
+        .transpose()
+        .lu()
+        .solve(torques)
+        .ok_or(singular)?;
     if force.iter().all(|v| v.is_finite()) {
         Ok((force, condition))
     } else {

@@ -74,7 +74,7 @@ pub struct FingertipStability {
     pub class: StabilityClass,
 }
 
-/// det(A + l B) = c0 + c1 l + c2 l^2 + c3 l^3 for 3x3 A, B.
+/// det(A + u B) = c0 + c1 u + c2 u^2 + c3 u^3 for 3x3 A, B.
 struct DetCubic([f32; 4]);
 
 /// adj(M): its rows are the cross products of M's columns in turn.
@@ -97,23 +97,17 @@ impl DetCubic {
         ])
     }
 
-    fn at(&self, l: f32) -> f32 {
+    fn at(&self, u: f32) -> f32 {
         let [c0, c1, c2, c3] = self.0;
-        c0 + l * (c1 + l * (c2 + l * c3))
+        c0 + u * (c1 + u * (c2 + u * c3))
     }
 
-    /// The largest |c_i l^i| over the fingertip.
-    fn largest_term(&self, length: f32) -> f32 {
-        let mut power = 1.0;
-        let mut largest = 0.0f32;
-        for c in self.0 {
-            largest = largest.max((c * power).abs());
-            power *= length;
-        }
-        largest
+    /// The largest |c_i|: the largest term over u in [0, 1].
+    fn largest_coefficient(&self) -> f32 {
+        self.0.iter().fold(0.0, |largest, c| largest.max(c.abs()))
     }
 
-    /// Roots of the derivative c1 + 2 c2 l + 3 c3 l^2.
+    /// Roots of the derivative c1 + 2 c2 u + 3 c3 u^2.
     fn turning_points(&self) -> [Option<f32>; 2] {
         let [_, c1, c2, c3] = self.0;
         let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, c1);
@@ -157,8 +151,13 @@ impl ForceErrorAnalysis {
             contact: Some(contact),
             condition: f32::INFINITY,
         };
-        let inverse = at.jacobian.transpose().try_inverse().ok_or(singular)?;
-        let df = -(inverse * self.kinematics().contact_jacobian_along_length().tr_mul(&f));
+        let slope = self.kinematics().contact_jacobian_along_length();
+        let df = -at
+            .jacobian
+            .transpose()
+            .lu()
+            .solve(&slope.tr_mul(&f))
+            .ok_or(singular)?;
         let sensitivity = df.dot(&self.kinematics().distal_direction) / magnitude;
         if !sensitivity.is_finite() {
             return Err(ContactError::Overflow {
@@ -181,9 +180,10 @@ impl ForceErrorAnalysis {
     /// the fingertip's length), or `None` if it keeps its sign there. The
     /// paper's advice: avoid contacts at it and toward the base from it.
     ///
-    /// Errors: a bad contact, or [`ContactError::Singular`] at the
+    /// Errors: a bad contact, [`ContactError::Singular`] at the
     /// fingertip's end when J' is singular all along it (the planar
-    /// stand-in, whose joints cannot push along their axes).
+    /// stand-in, whose joints cannot push along their axes), or
+    /// [`ContactError::Overflow`] when J' is too large for f32.
     pub fn singular_point(&self, angle: f32, radius: f32) -> Result<Option<f32>, ContactError> {
         let length = self.distal_length();
         let base = self.kinematics().contact(&ContactLocation {
@@ -192,10 +192,18 @@ impl ForceErrorAnalysis {
             radius,
         })?;
         let slope = self.kinematics().contact_jacobian_along_length();
-        let cubic = DetCubic::new(&base.jacobian, &slope);
         let scale = base.jacobian.norm() + slope.norm() * length;
-        let negligible = 1e-6 * scale * scale * scale;
-        if cubic.largest_term(length) <= negligible {
+        if !(scale > 0.0 && scale.is_finite()) {
+            return Err(ContactError::Overflow {
+                field: "contact jacobian",
+            });
+        }
+        // In units of the fingertip's length and of J's size, det J'(l) =
+        // scale^3 det(A + u B) with u = l / length in [0, 1]: nothing
+        // overflows, whatever the finger's size.
+        let cubic = DetCubic::new(&(base.jacobian / scale), &(slope * (length / scale)));
+        let negligible = 1e-6;
+        if cubic.largest_coefficient() <= negligible {
             let contact = ContactLocation {
                 length,
                 angle,
@@ -207,12 +215,12 @@ impl ForceErrorAnalysis {
                 condition: super::force_error::condition_number(&tip.jacobian),
             });
         }
-        // Split 0..length where det J' turns, then look for a sign change
-        // (or a touching zero at a turn) from the tip inward.
-        let mut breaks = [length, length, length, 0.0];
+        // Split 0..1 where det J' turns, then look for a sign change (or a
+        // touching zero at a turn) from the tip inward.
+        let mut breaks = [1.0, 1.0, 1.0, 0.0];
         for (slot, turn) in breaks[1..3].iter_mut().zip(cubic.turning_points()) {
-            if let Some(l) = turn.filter(|l| (0.0..length).contains(l)) {
-                *slot = l;
+            if let Some(u) = turn.filter(|u| (0.0..1.0).contains(u)) {
+                *slot = u;
             }
         }
         if breaks[1] < breaks[2] {
@@ -221,10 +229,10 @@ impl ForceErrorAnalysis {
         for pair in breaks.windows(2) {
             let (outer, inner) = ((pair[0], cubic.at(pair[0])), (pair[1], cubic.at(pair[1])));
             if outer.1.abs() <= negligible {
-                return Ok(Some(outer.0));
+                return Ok(Some(outer.0 * length));
             }
             if inner.1 != 0.0 && (inner.1 < 0.0) != (outer.1 < 0.0) {
-                return Ok(Some(bisect(&|l| cubic.at(l), inner, outer, 1e-7 * length)));
+                return Ok(Some(bisect(&|u| cubic.at(u), inner, outer, 1e-7) * length));
             }
         }
         Ok((cubic.at(0.0).abs() <= negligible).then_some(0.0))

@@ -54,8 +54,10 @@ impl PolarGrasp {
     ///
     /// # Errors
     /// Those of [`GraspLoad::validate`], [`StaticsError::FingersCoincide`],
-    /// and [`StaticsError::PivotNotOpposite`] when finger 2 is not on the inner
-    /// side of face 1 (`r_o <= 0`: eq 5 has no solution).
+    /// [`StaticsError::PivotNotOpposite`] when finger 2 is not on the inner
+    /// side of face 1 (`r_o <= 0`: eq 5 has no solution), and
+    /// [`StaticsError::Overflow`] when a distance or a component of eqs 7-10
+    /// overflows f32 (so every getter returns a finite number).
     pub fn new(contacts: &[Contact; 3], load: &GraspLoad) -> Result<Self, StaticsError> {
         load.validate()?;
         let [c1, c2, c3] = contacts;
@@ -73,7 +75,7 @@ impl PolarGrasp {
         let r3 = length(r3_vec);
         let r3_hat = if r3 > 0.0 { r3_vec / r3 } else { c2.normal() };
         let f3 = load.f3;
-        Ok(Self {
+        let polar = Self {
             f1r: load.f1r,
             r_o,
             alpha1: angle_between(c1.normal(), -r1),
@@ -82,7 +84,18 @@ impl PolarGrasp {
             theta3: angle_between(c2.normal(), r3_hat),
             f3r: f3.dot(&r3_hat),
             f3_theta: f3.dot(&perp(r3_hat)),
-        })
+        };
+        let (f1n, f1t) = polar.finger1_components();
+        let (f2n, f2t) = polar.finger2_components();
+        let values = [f1n, f1t, f2n, f2t, polar.f1_theta(), polar.finger3_moment()];
+        let polar_values = [polar.r_o, polar.alpha1, polar.psi, polar.r3, polar.theta3];
+        let f3_polar = [polar.f3r, polar.f3_theta];
+        let all = values.iter().chain(&polar_values).chain(&f3_polar);
+        if all.copied().all(f32::is_finite) {
+            Ok(polar)
+        } else {
+            Err(StaticsError::Overflow)
+        }
     }
 
     /// Eq. 5: `r_o` (m), the normal distance from finger 2 to face 1's line.

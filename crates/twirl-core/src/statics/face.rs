@@ -25,7 +25,8 @@ impl Face {
     /// The face from `start` to `end`, in counterclockwise order around the object.
     ///
     /// # Errors
-    /// [`StaticsError::FaceNotFinite`], [`StaticsError::FaceTooShort`].
+    /// [`StaticsError::FaceNotFinite`], [`StaticsError::FaceTooShort`], and
+    /// [`StaticsError::Overflow`] when the face's length overflows f32.
     pub fn new(start: Vector2<f32>, end: Vector2<f32>) -> Result<Self, StaticsError> {
         for p in [start, end] {
             if !is_finite(p) {
@@ -33,6 +34,9 @@ impl Face {
             }
         }
         let len = length(end - start);
+        if len == f32::INFINITY {
+            return Err(StaticsError::Overflow);
+        }
         if !(len >= MIN_FACE_LENGTH) {
             return Err(StaticsError::FaceTooShort { length: len });
         }
@@ -59,11 +63,27 @@ impl Face {
         perp((self.end - self.start) / self.length())
     }
 
-    /// The distance (m) from `point` to the face segment.
+    /// The distance (m) from `point` to the face segment; infinite when
+    /// `point` is not finite or too far for f32.
     pub fn distance_to(&self, point: Vector2<f32>) -> f32 {
-        let edge = self.end - self.start;
-        let along = ((point - self.start).dot(&edge) / edge.norm_squared()).clamp(0.0, 1.0);
-        length(point - (self.start + along * edge))
+        match self.closest_point(point) {
+            Some(closest) => length(point - closest),
+            None => f32::INFINITY,
+        }
+    }
+
+    /// The point of the segment nearest to `point`, `None` when `point` is
+    /// not finite or its offset from the face's start overflows f32.
+    fn closest_point(&self, point: Vector2<f32>) -> Option<Vector2<f32>> {
+        let offset = point - self.start;
+        if !is_finite(offset) {
+            return None;
+        }
+        // The length is finite and >= MIN_FACE_LENGTH (checked in `new`):
+        // the unit direction avoids squaring the edge, which could overflow.
+        let len = self.length();
+        let direction = (self.end - self.start) / len;
+        Some(self.start + offset.dot(&direction).clamp(0.0, len) * direction)
     }
 
     /// A contact with friction `mu` at `point`, which must lie within
@@ -83,16 +103,15 @@ impl Face {
                 position: [point.x, point.y],
             });
         }
-        let distance = self.distance_to(point);
-        if !(distance <= tolerance) {
+        let closest = self.closest_point(point);
+        let distance = closest.map_or(f32::INFINITY, |c| length(point - c));
+        let (Some(closest), true) = (closest, distance <= tolerance) else {
             return Err(StaticsError::ContactOffFace {
                 point: [point.x, point.y],
                 distance,
             });
-        }
-        let edge = self.end - self.start;
-        let along = ((point - self.start).dot(&edge) / edge.norm_squared()).clamp(0.0, 1.0);
-        let contact = Contact::new(self.start + along * edge, self.inward_normal(), mu)?;
+        };
+        let contact = Contact::new(closest, self.inward_normal(), mu)?;
         Ok(FaceContact {
             contact,
             face: *self,
