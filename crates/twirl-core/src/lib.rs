@@ -6,6 +6,7 @@
 pub mod angle;
 pub mod contact;
 pub mod finger;
+pub mod finite;
 pub mod spherical;
 pub mod statics;
 pub mod trig;

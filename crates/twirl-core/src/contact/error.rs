@@ -4,6 +4,7 @@ use core::fmt;
 
 use super::jacobian::ContactLocation;
 use crate::finger::KinematicsError;
+use crate::finite::NotFinite;
 
 /// Why an actual contact force (eq 22) or its analysis could not be
 /// computed.
@@ -79,5 +80,11 @@ impl core::error::Error for ContactError {}
 impl From<KinematicsError> for ContactError {
     fn from(e: KinematicsError) -> Self {
         Self::Kinematics(e)
+    }
+}
+
+impl From<NotFinite> for ContactError {
+    fn from(NotFinite { field, value }: NotFinite) -> Self {
+        Self::NotFinite { field, value }
     }
 }

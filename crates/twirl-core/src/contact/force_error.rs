@@ -6,6 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::error::ContactError;
 use super::jacobian::ContactLocation;
 use crate::finger::{FingerGeometry, FingerKinematics, KinematicsError, joint_torques};
+use crate::finite::{all_finite, check_entries};
 
 /// Default largest condition number of J' for which eq 22 is evaluated.
 ///
@@ -19,7 +20,7 @@ pub const DEFAULT_MAX_CONDITION: f32 = 30.0;
 /// The 2-norm condition number of `m`: largest over smallest singular
 /// value; infinite for a singular matrix, and for a non-finite one.
 pub fn condition_number(m: &Matrix3<f32>) -> f32 {
-    if !m.iter().all(|v| v.is_finite()) {
+    if !all_finite(m) {
         return f32::INFINITY;
     }
     let sv = m.singular_values_unordered();
@@ -61,7 +62,7 @@ fn force_from_torques(
         .lu()
         .solve(torques)
         .ok_or(singular)?;
-    if force.iter().all(|v| v.is_finite()) {
+    if all_finite(&force) {
         Ok((force, condition))
     } else {
         Err(ContactError::Overflow {
@@ -86,12 +87,7 @@ pub fn actual_force(
     max_condition: f32,
 ) -> Result<Vector3<f32>, ContactError> {
     check_max_condition(max_condition)?;
-    if let Some(&value) = actual_jacobian.iter().find(|v| !v.is_finite()) {
-        return Err(ContactError::NotFinite {
-            field: "actual_jacobian",
-            value,
-        });
-    }
+    check_entries("actual_jacobian", actual_jacobian.iter())?;
     let torques = joint_torques(assumed_jacobian, desired_force).map_err(desired_field)?;
     force_from_torques(actual_jacobian, &torques, max_condition, None).map(|(f, _)| f)
 }

@@ -5,6 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::error::ContactError;
 use crate::finger::{FingerGeometry, FingerKinematics, point_jacobian};
+use crate::finite::{all_finite, check_values};
 use crate::trig::sin_cos;
 
 /// A contact on the distal link's cylinder (Figure 4-1).
@@ -46,15 +47,11 @@ impl ContactLocation {
     }
 
     pub(crate) fn check(&self) -> Result<(), ContactError> {
-        for (field, value) in [
+        check_values([
             ("contact.length", self.length),
             ("contact.angle", self.angle),
             ("contact.radius", self.radius),
-        ] {
-            if !value.is_finite() {
-                return Err(ContactError::NotFinite { field, value });
-            }
-        }
+        ])?;
         if self.radius < 0.0 {
             return Err(ContactError::OutOfRange {
                 field: "contact.radius",
@@ -91,7 +88,7 @@ impl FingerKinematics {
         let normal = self.pad_direction * c + d.cross(&self.pad_direction) * s;
         let point = self.joint_positions[2] + d * contact.length + normal * contact.radius;
         let jacobian = point_jacobian(&self.joint_axes, &self.joint_positions, &point);
-        if point.iter().chain(jacobian.iter()).all(|v| v.is_finite()) {
+        if all_finite(point.iter().chain(&jacobian)) {
             Ok(ContactKinematics {
                 point,
                 jacobian,

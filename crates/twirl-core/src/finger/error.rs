@@ -2,7 +2,7 @@
 
 use core::fmt;
 
-use nalgebra::Vector3;
+use crate::finite::NotFinite;
 
 /// Why a [`FingerGeometry`](super::FingerGeometry) (or a layout it is built
 /// from) is unusable.
@@ -253,16 +253,20 @@ impl From<GeometryError> for InverseKinematicsError {
     }
 }
 
-/// `Ok` if every component of `v` is finite, else the first offender named
-/// from `names`.
-pub(crate) fn check_finite3(
-    v: &Vector3<f32>,
-    names: [&'static str; 3],
-) -> Result<(), (&'static str, f32)> {
-    for (&value, field) in v.iter().zip(names) {
-        if !value.is_finite() {
-            return Err((field, value));
-        }
+impl From<NotFinite> for GeometryError {
+    fn from(NotFinite { field, value }: NotFinite) -> Self {
+        Self::NotFinite { field, value }
     }
-    Ok(())
+}
+
+impl From<NotFinite> for KinematicsError {
+    fn from(NotFinite { field, value }: NotFinite) -> Self {
+        Self::NotFinite { field, value }
+    }
+}
+
+impl From<NotFinite> for InverseKinematicsError {
+    fn from(NotFinite { field, value }: NotFinite) -> Self {
+        Self::NotFinite { field, value }
+    }
 }

@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use super::error::GeometryError;
+use crate::finite::{check_entries, check_values, check_vector};
 
 /// How far from 1 a joint axis' length (and the base rotation from
 /// orthonormal) may be.
@@ -82,18 +83,11 @@ const LINK_FIELDS: [[&str; 3]; 3] = [
     ["joints[2].link.x", "joints[2].link.y", "joints[2].link.z"],
 ];
 
-pub(crate) fn finite3(v: &Vector3<f32>, names: [&'static str; 3]) -> Result<(), GeometryError> {
-    super::error::check_finite3(v, names)
-        .map_err(|(field, value)| GeometryError::NotFinite { field, value })
-}
-
 /// `Ok` if every `(field, value, min, max)` has a finite value in
 /// [min, max].
 pub(crate) fn check_ranges(fields: &[(&'static str, f32, f32, f32)]) -> Result<(), GeometryError> {
     for &(field, value, min, max) in fields {
-        if !value.is_finite() {
-            return Err(GeometryError::NotFinite { field, value });
-        }
+        check_values([(field, value)])?;
         if !(min..=max).contains(&value) {
             return Err(GeometryError::OutOfRange { field, value });
         }
@@ -112,31 +106,25 @@ impl FingerGeometry {
     /// base rotation is proper, the distal link has a defined direction and
     /// pad, `distal_length >= l_f` and `fingertip_radius >= 0`.
     pub fn validate(&self) -> Result<(), GeometryError> {
-        finite3(
+        check_vector(
             &self.base_position,
             ["base_position.x", "base_position.y", "base_position.z"],
         )?;
-        for &value in self.base_rotation.matrix().iter() {
-            if !value.is_finite() {
-                return Err(GeometryError::NotFinite {
-                    field: "base_rotation",
-                    value,
-                });
-            }
-        }
+        check_entries("base_rotation", self.base_rotation.matrix().iter())?;
         let m = self.base_rotation.matrix();
         let gram = m.transpose() * m - Matrix3::identity();
         let deviation = gram.amax().max((m.determinant() - 1.0).abs());
         if deviation > AXIS_UNIT_TOLERANCE * 10.0 {
             return Err(GeometryError::BaseRotationNotProper { deviation });
         }
-        for (i, joint) in self.joints.iter().enumerate() {
-            finite3(&joint.axis, AXIS_FIELDS[i])?;
-            finite3(&joint.link, LINK_FIELDS[i])?;
+        let names = AXIS_FIELDS.iter().zip(&LINK_FIELDS);
+        for (joint_number, (joint, (axis, link))) in (1..).zip(self.joints.iter().zip(names)) {
+            check_vector(&joint.axis, *axis)?;
+            check_vector(&joint.link, *link)?;
             let norm = joint.axis.norm();
             if (norm - 1.0).abs() > AXIS_UNIT_TOLERANCE {
                 return Err(GeometryError::AxisNotUnit {
-                    joint: i as u8 + 1,
+                    joint: joint_number,
                     norm,
                 });
             }

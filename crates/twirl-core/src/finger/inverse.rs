@@ -26,10 +26,11 @@
 
 use nalgebra::Vector3;
 
-use super::error::{InverseKinematicsError, Layout, check_finite3};
+use super::error::{InverseKinematicsError, Layout};
 use super::geometry::{FingerGeometry, MIN_LINK_LENGTH_M};
 use super::kinematics::rotation_about;
 use crate::angle::wrap_angle;
+use crate::finite::check_vector;
 use crate::trig::sin_cos;
 
 /// Largest |a x b| for two unit axes counted parallel.
@@ -58,11 +59,6 @@ pub enum ElbowBranch {
     /// Bend in [-pi, 0]: bent back, away from the pad (the Stanford/JPL
     /// default hand's twirling posture).
     Extended,
-}
-
-fn target_fields(v: &Vector3<f32>, names: [&'static str; 3]) -> Result<(), InverseKinematicsError> {
-    check_finite3(v, names)
-        .map_err(|(field, value)| InverseKinematicsError::NotFinite { field, value })
 }
 
 fn wrong(expected: Layout, reason: &'static str) -> InverseKinematicsError {
@@ -164,7 +160,7 @@ impl FingerGeometry {
         elbow: ElbowBranch,
     ) -> Result<[f32; 3], InverseKinematicsError> {
         self.validate()?;
-        target_fields(target, TARGET_FIELDS)?;
+        check_vector(target, TARGET_FIELDS)?;
         let [j1, j2, j3] = &self.joints;
         let layout = Layout::StanfordJpl;
         let a1 = j1.axis;
@@ -253,8 +249,8 @@ impl FingerGeometry {
         elbow: ElbowBranch,
     ) -> Result<[f32; 3], InverseKinematicsError> {
         self.validate()?;
-        target_fields(target, TARGET_FIELDS)?;
-        target_fields(
+        check_vector(target, TARGET_FIELDS)?;
+        check_vector(
             distal_direction,
             [
                 "distal_direction.x",

@@ -2,8 +2,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::error::{KinematicsError, check_finite3};
+use super::error::KinematicsError;
 use super::geometry::FingerGeometry;
+use crate::finite::{all_finite, check_entries, check_vector};
 use crate::trig::sin_cos;
 
 /// Rotation by the angle with sine `s` and cosine `c` about unit axis `a`
@@ -65,10 +66,6 @@ const Q_FIELDS: [&str; 3] = ["q[0]", "q[1]", "q[2]"];
 const FORCE_FIELDS: [&str; 3] = ["force.x", "force.y", "force.z"];
 const MOMENT_FIELDS: [&str; 3] = ["moment.x", "moment.y", "moment.z"];
 
-fn not_finite((field, value): (&'static str, f32)) -> KinematicsError {
-    KinematicsError::NotFinite { field, value }
-}
-
 impl FingerGeometry {
     /// Forward kinematics and the Jacobian at joint angles `q` (rad), with
     /// one sine/cosine evaluation per joint.
@@ -85,7 +82,7 @@ impl FingerGeometry {
     /// assert!((k.tip.x - finger.base_position.x - 0.145).abs() < 1e-6);
     /// ```
     pub fn kinematics(&self, q: &[f32; 3]) -> Result<FingerKinematics, KinematicsError> {
-        check_finite3(&Vector3::from(*q), Q_FIELDS).map_err(not_finite)?;
+        check_vector(&Vector3::from(*q), Q_FIELDS)?;
         let mut rotation = *self.base_rotation.matrix();
         let mut position = self.base_position;
         let mut joint_positions = [Vector3::zeros(); 3];
@@ -110,10 +107,8 @@ impl FingerGeometry {
             distal_direction: distal / distal.norm(),
             pad_direction: pad / pad.norm(),
         };
-        let finite = k.tip.iter().all(|v| v.is_finite())
-            && k.jacobian.iter().all(|v| v.is_finite())
-            && k.distal_direction.iter().all(|v| v.is_finite())
-            && k.pad_direction.iter().all(|v| v.is_finite());
+        let finite = all_finite(k.tip.iter().chain(&k.jacobian))
+            && all_finite(k.distal_direction.iter().chain(&k.pad_direction));
         if finite {
             Ok(k)
         } else {
@@ -133,15 +128,10 @@ pub fn joint_torques(
     jacobian: &Matrix3<f32>,
     force: &Vector3<f32>,
 ) -> Result<Vector3<f32>, KinematicsError> {
-    check_finite3(force, FORCE_FIELDS).map_err(not_finite)?;
-    if let Some(&value) = jacobian.iter().find(|v| !v.is_finite()) {
-        return Err(KinematicsError::NotFinite {
-            field: "jacobian",
-            value,
-        });
-    }
+    check_vector(force, FORCE_FIELDS)?;
+    check_entries("jacobian", jacobian.iter())?;
     let tau = jacobian.tr_mul(force);
-    if tau.iter().all(|v| v.is_finite()) {
+    if all_finite(&tau) {
         Ok(tau)
     } else {
         Err(KinematicsError::Overflow {
@@ -172,9 +162,9 @@ impl FingerKinematics {
         force: &Vector3<f32>,
         moment: &Vector3<f32>,
     ) -> Result<Vector3<f32>, KinematicsError> {
-        check_finite3(moment, MOMENT_FIELDS).map_err(not_finite)?;
+        check_vector(moment, MOMENT_FIELDS)?;
         let tau = self.joint_torques(force)? + self.angular_jacobian().tr_mul(moment);
-        if tau.iter().all(|v| v.is_finite()) {
+        if all_finite(&tau) {
             Ok(tau)
         } else {
             Err(KinematicsError::Overflow {

@@ -4,6 +4,7 @@ use nalgebra::Vector3;
 
 use super::SphericalError;
 use crate::angle::wrap_angle;
+use crate::finite::{check_values, check_vector};
 use crate::trig::sin_cos;
 
 /// Smallest |r| (m) with a direction: below it the fingertip is taken to
@@ -65,13 +66,8 @@ impl SphericalCoords {
     /// `|r| < MIN_RADIUS_M`, [`SphericalError::Overflow`] when `|r|`
     /// overflows f32.
     pub fn from_displacement(r: &Vector3<f32>, theta_at_pole: f32) -> Result<Self, SphericalError> {
-        super::error::check_finite(r, ["r.x", "r.y", "r.z"])?;
-        if !theta_at_pole.is_finite() {
-            return Err(SphericalError::NotFinite {
-                field: "theta_at_pole",
-                value: theta_at_pole,
-            });
-        }
+        check_vector(r, ["r.x", "r.y", "r.z"])?;
+        check_values([("theta_at_pole", theta_at_pole)])?;
         let (rx, ry, rz) = (r.x, r.y, r.z);
         let r_xy_sq = rx * rx + ry * ry;
         let norm = libm::sqrtf(r_xy_sq + rz * rz);
@@ -106,11 +102,7 @@ impl SphericalCoords {
     /// [`SphericalError::FingertipAtOrigin`] for `r < MIN_RADIUS_M`,
     /// [`SphericalError::PolarAngleOutOfRange`] for `phi` outside [0, pi].
     pub fn from_angles(r: f32, theta: f32, phi: f32) -> Result<Self, SphericalError> {
-        for (field, value) in [("r", r), ("theta", theta), ("phi", phi)] {
-            if !value.is_finite() {
-                return Err(SphericalError::NotFinite { field, value });
-            }
-        }
+        check_values([("r", r), ("theta", theta), ("phi", phi)])?;
         if r < MIN_RADIUS_M {
             return Err(SphericalError::FingertipAtOrigin { r });
         }

@@ -2,6 +2,8 @@
 
 use core::fmt;
 
+use crate::finite::NotFinite;
+
 /// Why a spherical coordinate, set point or force could not be computed.
 ///
 /// `field` names the input as the caller wrote it (`"fingertip.x"`,
@@ -64,16 +66,8 @@ impl fmt::Display for SphericalError {
 
 impl core::error::Error for SphericalError {}
 
-/// `Ok` if every component of `v` is finite, else the first offender as
-/// `field.x`, `field.y` or `field.z` (from `names`).
-pub(crate) fn check_finite(
-    v: &nalgebra::Vector3<f32>,
-    names: [&'static str; 3],
-) -> Result<(), SphericalError> {
-    for (&value, field) in v.iter().zip(names) {
-        if !value.is_finite() {
-            return Err(SphericalError::NotFinite { field, value });
-        }
+impl From<NotFinite> for SphericalError {
+    fn from(NotFinite { field, value }: NotFinite) -> Self {
+        Self::NotFinite { field, value }
     }
-    Ok(())
 }

@@ -3,8 +3,8 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::error::check_finite;
 use super::{SphericalCoords, SphericalError};
+use crate::finite::{check_entries, check_vector};
 
 /// Eq. 18: K_s, the transformation from spherical (r, theta, phi)
 /// components to Cartesian ones in the frame's axes:
@@ -100,9 +100,9 @@ impl SphericalFrame {
     /// # Errors
     /// [`SphericalError::NotFinite`] naming the first non-finite field.
     pub fn validate(&self) -> Result<(), SphericalError> {
-        check_finite(&self.origin, ["origin.x", "origin.y", "origin.z"])?;
+        check_vector(&self.origin, ["origin.x", "origin.y", "origin.z"])?;
         if let Some(v) = &self.origin_velocity {
-            check_finite(
+            check_vector(
                 v,
                 [
                     "origin_velocity.x",
@@ -111,12 +111,7 @@ impl SphericalFrame {
                 ],
             )?;
         }
-        match self.orientation.matrix().iter().find(|v| !v.is_finite()) {
-            Some(&value) => Err(SphericalError::NotFinite {
-                field: "orientation",
-                value,
-            }),
-            None => Ok(()),
-        }
+        check_entries("orientation", self.orientation.matrix().iter())?;
+        Ok(())
     }
 }

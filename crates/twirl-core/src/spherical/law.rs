@@ -4,12 +4,12 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::error::check_finite;
 use super::{
     SphericalCoords, SphericalError, SphericalFrame, SphericalSetpoint, displacement,
     spherical_to_cartesian,
 };
 use crate::angle::wrap_angle;
+use crate::finite::{all_finite, check_entries, check_values, check_vector};
 
 /// One fingertip's spherical force and the steps that led to it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,7 +62,7 @@ pub fn stiffness_force(
     setpoint: &SphericalSetpoint,
 ) -> Result<Vector3<f32>, SphericalError> {
     setpoint.validate()?;
-    check_finite(error, ["error.r", "error.theta", "error.phi"])?;
+    check_vector(error, ["error.r", "error.theta", "error.phi"])?;
     finite_or_overflow(eq16(error, setpoint), "spherical force")
 }
 
@@ -80,23 +80,13 @@ pub fn cartesian_force(
     damping: f32,
     velocity: &Vector3<f32>,
 ) -> Result<Vector3<f32>, SphericalError> {
-    if let Some(&value) = k_s.iter().find(|v| !v.is_finite()) {
-        return Err(SphericalError::NotFinite {
-            field: "k_s",
-            value,
-        });
-    }
-    check_finite(
+    check_entries("k_s", k_s.iter())?;
+    check_vector(
         spherical,
         ["spherical.r", "spherical.theta", "spherical.phi"],
     )?;
-    check_finite(velocity, ["velocity.x", "velocity.y", "velocity.z"])?;
-    if !damping.is_finite() {
-        return Err(SphericalError::NotFinite {
-            field: "damping",
-            value: damping,
-        });
-    }
+    check_vector(velocity, ["velocity.x", "velocity.y", "velocity.z"])?;
+    check_values([("damping", damping)])?;
     if damping < 0.0 {
         return Err(SphericalError::Negative {
             field: "damping",
@@ -128,8 +118,8 @@ pub fn spherical_force(
     frame: &SphericalFrame,
     setpoint: &SphericalSetpoint,
 ) -> Result<SphericalForce, SphericalError> {
-    check_finite(fingertip, ["fingertip.x", "fingertip.y", "fingertip.z"])?;
-    check_finite(
+    check_vector(fingertip, ["fingertip.x", "fingertip.y", "fingertip.z"])?;
+    check_vector(
         fingertip_velocity,
         [
             "fingertip_velocity.x",
@@ -191,7 +181,7 @@ fn finite_or_overflow(
     v: Vector3<f32>,
     field: &'static str,
 ) -> Result<Vector3<f32>, SphericalError> {
-    if v.iter().all(|x| x.is_finite()) {
+    if all_finite(&v) {
         Ok(v)
     } else {
         Err(SphericalError::Overflow { field })

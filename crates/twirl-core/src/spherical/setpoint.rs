@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 
 use super::SphericalError;
-use super::error::check_finite;
+use crate::finite::{check_values, check_vector};
 
 /// A fingertip's spherical set point, bias force and gains.
 ///
@@ -36,28 +36,19 @@ impl SphericalSetpoint {
     /// [`SphericalError::NotFinite`], [`SphericalError::Negative`] or
     /// [`SphericalError::PolarAngleOutOfRange`] naming the first bad field.
     pub fn validate(&self) -> Result<(), SphericalError> {
-        for (field, value) in [
+        check_values([
             ("r_o", self.r_o),
             ("theta_o", self.theta_o),
             ("phi_o", self.phi_o),
-        ] {
-            if !value.is_finite() {
-                return Err(SphericalError::NotFinite { field, value });
-            }
-        }
+            ("damping", self.damping),
+        ])?;
         check_nonnegative("r_o", self.r_o)?;
         check_polar_angle("phi_o", self.phi_o)?;
-        check_finite(&self.bias, ["bias.r", "bias.theta", "bias.phi"])?;
+        check_vector(&self.bias, ["bias.r", "bias.theta", "bias.phi"])?;
         let gains = ["stiffness.r", "stiffness.theta", "stiffness.phi"];
-        check_finite(&self.stiffness, gains)?;
+        check_vector(&self.stiffness, gains)?;
         for (&value, field) in self.stiffness.iter().zip(gains) {
             check_nonnegative(field, value)?;
-        }
-        if !self.damping.is_finite() {
-            return Err(SphericalError::NotFinite {
-                field: "damping",
-                value: self.damping,
-            });
         }
         check_nonnegative("damping", self.damping)
     }

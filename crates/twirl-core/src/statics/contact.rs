@@ -3,7 +3,8 @@
 use nalgebra::Vector2;
 
 use super::StaticsError;
-use super::planar::{is_finite, length, perp};
+use super::planar::{length, perp};
+use crate::finite::all_finite;
 
 /// How far a normal's length may differ from 1 before it is refused.
 pub const NORMAL_TOLERANCE: f32 = 1e-3;
@@ -41,12 +42,12 @@ impl Contact {
         normal: Vector2<f32>,
         mu: f32,
     ) -> Result<Self, StaticsError> {
-        if !is_finite(position) {
+        if !all_finite(&position) {
             return Err(StaticsError::PositionNotFinite {
                 position: [position.x, position.y],
             });
         }
-        if !is_finite(normal) {
+        if !all_finite(&normal) {
             return Err(StaticsError::NormalNotFinite {
                 normal: [normal.x, normal.y],
             });

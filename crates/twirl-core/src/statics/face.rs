@@ -8,8 +8,9 @@
 
 use nalgebra::Vector2;
 
-use super::planar::{cross, is_finite, length, perp};
+use super::planar::{cross, length, perp};
 use super::{Contact, StaticsError};
+use crate::finite::all_finite;
 
 /// The least face length (m).
 pub const MIN_FACE_LENGTH: f32 = 1e-6;
@@ -29,7 +30,7 @@ impl Face {
     /// [`StaticsError::Overflow`] when the face's length overflows f32.
     pub fn new(start: Vector2<f32>, end: Vector2<f32>) -> Result<Self, StaticsError> {
         for p in [start, end] {
-            if !is_finite(p) {
+            if !all_finite(&p) {
                 return Err(StaticsError::FaceNotFinite { point: [p.x, p.y] });
             }
         }
@@ -76,7 +77,7 @@ impl Face {
     /// not finite or its offset from the face's start overflows f32.
     fn closest_point(&self, point: Vector2<f32>) -> Option<Vector2<f32>> {
         let offset = point - self.start;
-        if !is_finite(offset) {
+        if !all_finite(&offset) {
             return None;
         }
         // The length is finite and >= MIN_FACE_LENGTH (checked in `new`):
@@ -98,7 +99,7 @@ impl Face {
         mu: f32,
         tolerance: f32,
     ) -> Result<FaceContact, StaticsError> {
-        if !is_finite(point) {
+        if !all_finite(&point) {
             return Err(StaticsError::PositionNotFinite {
                 position: [point.x, point.y],
             });
@@ -142,7 +143,7 @@ impl FaceContact {
         tolerance: f32,
     ) -> Result<Self, StaticsError> {
         let area = signed_area(vertices);
-        if vertices.len() < 3 || !(area > 0.0) || !vertices.iter().all(|v| is_finite(*v)) {
+        if vertices.len() < 3 || !(area > 0.0) || !vertices.iter().all(all_finite) {
             return Err(StaticsError::PolygonInvalid {
                 vertices: vertices.len(),
                 area,

@@ -2,8 +2,8 @@
 
 use nalgebra::Vector2;
 
-use super::planar::is_finite;
 use super::{Contact, ContactState, SlideDirection, StaticsError};
+use crate::finite::all_finite;
 
 /// One of the three fingers of section 2, by the paper's numbering.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -54,7 +54,7 @@ impl GraspLoad {
         if !(self.f1r.is_finite() && self.f1r > 0.0) {
             return Err(StaticsError::AppliedForceNotPositive { f1r: self.f1r });
         }
-        if !is_finite(self.f3) {
+        if !all_finite(&self.f3) {
             return Err(StaticsError::DisturbanceNotFinite {
                 f3: [self.f3.x, self.f3.y],
             });

@@ -2,8 +2,9 @@
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use super::planar::{cross, is_finite, length, perp};
+use super::planar::{cross, length, perp};
 use super::{Contact, FingerForce, GraspLoad, GraspSolution, StaticsError};
+use crate::finite::all_finite;
 
 /// The least distance (m) between fingers 1 and 2 for which the direction of
 /// F1r is defined.
@@ -92,7 +93,7 @@ pub fn solve_grasp(
 /// Resolves a force at its contact, refusing forces whose components overflow.
 fn resolve(contact: &Contact, force: Vector2<f32>) -> Result<FingerForce, StaticsError> {
     let resolved = FingerForce::at(contact, force);
-    if is_finite(force) && resolved.normal.is_finite() && resolved.tangential.is_finite() {
+    if all_finite(&force) && resolved.normal.is_finite() && resolved.tangential.is_finite() {
         Ok(resolved)
     } else {
         Err(StaticsError::Overflow)

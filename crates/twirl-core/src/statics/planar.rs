@@ -29,12 +29,6 @@ pub(crate) fn length(v: Vector2<f32>) -> f32 {
     libm::hypotf(v.x, v.y)
 }
 
-/// Both components finite.
-#[inline]
-pub(crate) fn is_finite(v: Vector2<f32>) -> bool {
-    v.x.is_finite() && v.y.is_finite()
-}
-
 /// The signed angle (radians, in (-pi, pi]) that turns `from` onto `to`.
 #[inline]
 pub(crate) fn angle_between(from: Vector2<f32>, to: Vector2<f32>) -> f32 {

@@ -3,11 +3,11 @@
 
 use nalgebra::Vector2;
 
-use super::planar::is_finite;
 use super::{
     Contact, GraspLoad, GraspSolution, RotatedGrasp, SlipRotationError, SlipRotationModel,
     StaticsError, solve_grasp,
 };
+use crate::finite::all_finite;
 
 /// One sample of Figure 2-2: finger 3's force and the grasp it makes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,7 +45,7 @@ pub fn f3_sweep(
 ) -> Result<impl Iterator<Item = Result<F3Sample, StaticsError>>, StaticsError> {
     let start = GraspLoad { f1r, f3: f3_start };
     solve_grasp(contacts, &start)?;
-    if !is_finite(f3_end) {
+    if !all_finite(&f3_end) {
         return Err(StaticsError::DisturbanceNotFinite {
             f3: [f3_end.x, f3_end.y],
         });

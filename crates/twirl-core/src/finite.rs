@@ -1,0 +1,100 @@
+//! The finite-number checks every validating function of twirl shares: one
+//! place that says "NaN or infinite" and names the field.
+//!
+//! Each error enum of the crates that has a `NotFinite { field, value }`
+//! variant converts from [`NotFinite`], so a check is one line with `?`:
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use twirl_core::finite::{NotFinite, check_vector};
+//! use twirl_core::spherical::SphericalError;
+//!
+//! fn speed(v: &Vector3<f32>) -> Result<f32, SphericalError> {
+//!     check_vector(v, ["v.x", "v.y", "v.z"])?;
+//!     Ok(v.norm())
+//! }
+//! assert_eq!(
+//!     speed(&Vector3::new(1.0, f32::NAN, 0.0)).unwrap_err().to_string(),
+//!     "v.y must be finite, got NaN"
+//! );
+//! # let _ = NotFinite { field: "", value: 0.0 };
+//! ```
+
+use core::fmt;
+
+use nalgebra::SVector;
+
+/// An input that is NaN or infinite: which one, and its value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NotFinite {
+    /// The input's name as the caller wrote it (`"fingertip.x"`).
+    pub field: &'static str,
+    /// Its value.
+    pub value: f32,
+}
+
+impl fmt::Display for NotFinite {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} must be finite, got {}", self.field, self.value)
+    }
+}
+
+impl core::error::Error for NotFinite {}
+
+/// `Ok` if every value is finite, else the first that is not, named.
+pub fn check_values<const N: usize>(fields: [(&'static str, f32); N]) -> Result<(), NotFinite> {
+    match fields.into_iter().find(|(_, value)| !value.is_finite()) {
+        Some((field, value)) => Err(NotFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+/// `Ok` if every component of `v` is finite, else the first that is not,
+/// named from `names` (`["tip.x", "tip.y", "tip.z"]`).
+pub fn check_vector<const N: usize>(
+    v: &SVector<f32, N>,
+    names: [&'static str; N],
+) -> Result<(), NotFinite> {
+    match v.iter().zip(names).find(|(value, _)| !value.is_finite()) {
+        Some((&value, field)) => Err(NotFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+/// `Ok` if every entry (of a matrix, a rotation, ...) is finite, else the
+/// first that is not, under the one name `field`.
+pub fn check_entries<'a>(
+    field: &'static str,
+    values: impl IntoIterator<Item = &'a f32>,
+) -> Result<(), NotFinite> {
+    match values.into_iter().find(|value| !value.is_finite()) {
+        Some(&value) => Err(NotFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+/// Whether every value is finite: for results, whose overflow each caller
+/// reports in its own terms.
+pub fn all_finite<'a>(values: impl IntoIterator<Item = &'a f32>) -> bool {
+    values.into_iter().all(|value| value.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Vector2};
+
+    #[test]
+    fn names_the_first_offender() {
+        assert_eq!(check_values([("a", 1.0), ("b", 2.0)]), Ok(()));
+        let e = check_values([("a", 1.0), ("b", f32::INFINITY), ("c", f32::NAN)]).unwrap_err();
+        assert_eq!((e.field, e.value), ("b", f32::INFINITY));
+        let e = check_vector(&Vector2::new(f32::NEG_INFINITY, 0.0), ["v.x", "v.y"]).unwrap_err();
+        assert_eq!((e.field, e.value), ("v.x", f32::NEG_INFINITY));
+        let e = check_entries("m", Matrix2::new(0.0, 1.0, f32::NAN, 2.0).iter()).unwrap_err();
+        assert_eq!(e.field, "m");
+        assert!(e.value.is_nan());
+        assert!(all_finite(&[0.0, -f32::MAX, f32::MIN_POSITIVE]));
+        assert!(!all_finite(&[0.0, f32::NAN]));
+    }
+}
