@@ -1,6 +1,6 @@
 //! Sine and cosine for the servo's hot path, in single precision.
 //!
-//! Every trigonometric call of the core goes through [`sin_cos`], so the
+//! Every sine and cosine of the core goes through [`sin_cos`], so the
 //! implementation is chosen in one place. On a Cortex-M4F libm's
 //! `sinf`/`cosf` compute in f64, which the single-precision FPU emulates in
 //! software: about 1,250 instructions a call, most of a servo tick. This

@@ -67,7 +67,7 @@ impl ContactLocation {
 pub struct ContactKinematics {
     /// The contact point (world, m).
     pub point: Vector3<f32>,
-    /// J' = d point / d q (m/rad), the point held fixed on the distal link:
+    /// J' = d point / d q (m/rad) of eq 22, the point held fixed on the distal link:
     /// column i is `axis_i x (point - joint_i)`.
     pub jacobian: Matrix3<f32>,
     /// Unit outward normal of the fingertip's surface at the contact (the
@@ -76,8 +76,8 @@ pub struct ContactKinematics {
 }
 
 impl FingerKinematics {
-    /// The contact Jacobian J' for a contact at `contact` on this posture's
-    /// fingertip (section 4, Figure 4-1). With
+    /// Eq. 22's J': the contact Jacobian for a contact at `contact` on this
+    /// posture's fingertip (section 4, Figure 4-1). With
     /// [`ContactLocation::assumed`] it equals `self.jacobian`.
     ///
     /// Errors: a non-finite contact coordinate or a negative radius.

@@ -47,7 +47,7 @@ pub struct FingerKinematics {
     /// The nominal contact (the servo's fingertip point: on the distal
     /// link's centre line at l_f from joint 3), m.
     pub tip: Vector3<f32>,
-    /// J = d tip / d q, m/rad: column i is `joint_axes[i] x (tip -
+    /// J = d tip / d q (m/rad), the Jacobian of eq 20: column i is `joint_axes[i] x (tip -
     /// joint_positions[i])`.
     pub jacobian: Matrix3<f32>,
     /// Positions of joints 1, 2, 3, m (joint 1 is the base).
@@ -67,8 +67,8 @@ const FORCE_FIELDS: [&str; 3] = ["force.x", "force.y", "force.z"];
 const MOMENT_FIELDS: [&str; 3] = ["moment.x", "moment.y", "moment.z"];
 
 impl FingerGeometry {
-    /// Forward kinematics and the Jacobian at joint angles `q` (rad), with
-    /// one sine/cosine evaluation per joint.
+    /// Forward kinematics and the Jacobian J of eq 20 at joint angles `q`
+    /// (rad), with one sine/cosine evaluation per joint.
     ///
     /// Errors: a non-finite angle (`"q[i]"`), or a geometry that
     /// [`validate`](Self::validate) rejects (checked only when the result

@@ -92,8 +92,8 @@ impl SphericalCoords {
         })
     }
 
-    /// The point at distance `r` (m), azimuth `theta` and polar angle `phi`
-    /// (rad); theta is wrapped into (-pi, pi]. The inverse of
+    /// Eq. 17 inverted: the point at distance `r` (m), azimuth `theta` and
+    /// polar angle `phi` (rad); theta is wrapped into (-pi, pi]. The inverse of
     /// [`from_displacement`](Self::from_displacement) (up to rounding), for
     /// turning a set point into a target position.
     ///
@@ -144,14 +144,14 @@ impl SphericalCoords {
         }
     }
 
-    /// The displacement r back in Cartesian components (m):
+    /// Eq. 17 inverted: the displacement r back in Cartesian components (m):
     /// `r (sin phi cos theta, sin phi sin theta, cos phi)`.
     pub fn displacement(&self) -> Vector3<f32> {
         self.direction() * self.r
     }
 
     /// The unit vector along r (from the fingertip toward the origin): the
-    /// first column of K_s.
+    /// first column of K_s (eq 18).
     pub fn direction(&self) -> Vector3<f32> {
         Vector3::new(
             self.sin_phi * self.cos_theta,

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::{SphericalCoords, SphericalError};
+use super::{SphericalCoords, SphericalError, displacement};
 use crate::finite::{check_entries, check_vector};
 
 /// Eq. 18: K_s, the transformation from spherical (r, theta, phi)
@@ -23,6 +23,13 @@ pub fn spherical_to_cartesian(coords: &SphericalCoords) -> Matrix3<f32> {
     let (st, ct) = (coords.sin_theta(), coords.cos_theta());
     let (sp, cp) = (coords.sin_phi(), coords.cos_phi());
     Matrix3::new(sp * ct, -st, ct * cp, sp * st, ct, st * cp, cp, 0.0, -sp)
+}
+
+/// Eq. 18 inverted: the (r, theta, phi) components of `v` (given in the
+/// frame's axes) at `coords`, `K_s^T v` since K_s is orthonormal. How a
+/// Cartesian force is re-expressed as a bias F_o about another origin.
+pub fn cartesian_to_spherical(coords: &SphericalCoords, v: &Vector3<f32>) -> Vector3<f32> {
+    spherical_to_cartesian(coords).tr_mul(v)
 }
 
 /// Where the spherical coordinate system sits and how it is turned.
@@ -95,6 +102,29 @@ impl SphericalFrame {
         self.orientation.inverse_transform_vector(in_frame)
     }
 
+    /// Eqs. 14 and 17: where world point `point` (m) sits in this frame,
+    /// r running from the point to the origin, in spherical coordinates.
+    /// On the polar axis theta is `theta_at_pole` (see [`SphericalCoords`]).
+    ///
+    /// # Errors
+    /// Those of [`SphericalCoords::from_displacement`].
+    pub fn coords_of(
+        &self,
+        point: &Vector3<f32>,
+        theta_at_pole: f32,
+    ) -> Result<SphericalCoords, SphericalError> {
+        let r = self.to_frame(&displacement(point, &self.origin));
+        SphericalCoords::from_displacement(&r, theta_at_pole)
+    }
+
+    /// Eq. 14 inverted: the world point (m) at `coords` in this frame,
+    /// `origin - r` with r turned back to world axes. The inverse of
+    /// [`coords_of`](Self::coords_of) up to rounding: how a set point
+    /// becomes a Cartesian target.
+    pub fn point_at(&self, coords: &SphericalCoords) -> Vector3<f32> {
+        self.origin - self.to_world(&coords.displacement())
+    }
+
     /// Checks every field is finite.
     ///
     /// # Errors
@@ -113,5 +143,36 @@ impl SphericalFrame {
         }
         check_entries("orientation", self.orientation.matrix().iter())?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Unit;
+
+    #[test]
+    fn coords_of_and_point_at_invert_each_other_and_k_s() {
+        let axis = Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
+        let frame = SphericalFrame::at(Vector3::new(0.01, -0.02, 0.03))
+            .with_orientation(Rotation3::from_axis_angle(&axis, 0.9));
+        for point in [
+            Vector3::new(0.05, 0.0, 0.0),
+            Vector3::new(-0.03, 0.04, -0.02),
+            Vector3::new(0.0, 0.0, 0.1),
+        ] {
+            let c = frame.coords_of(&point, 0.0).unwrap();
+            // r runs from the point to the origin (eq 14 as the text says).
+            let r = frame.to_world(&c.displacement());
+            assert!((r - (frame.origin - point)).norm() < 1e-7);
+            assert!((frame.point_at(&c) - point).norm() < 1e-7);
+            let f = Vector3::new(1.0, -2.0, 0.5);
+            let back = cartesian_to_spherical(&c, &(spherical_to_cartesian(&c) * f));
+            assert!((back - f).norm() < 1e-6);
+        }
+        assert!(matches!(
+            frame.coords_of(&frame.origin, 0.0),
+            Err(SphericalError::FingertipAtOrigin { .. })
+        ));
     }
 }

@@ -5,8 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{
-    SphericalCoords, SphericalError, SphericalFrame, SphericalSetpoint, displacement,
-    spherical_to_cartesian,
+    SphericalCoords, SphericalError, SphericalFrame, SphericalSetpoint, spherical_to_cartesian,
 };
 use crate::angle::wrap_angle;
 use crate::finite::{all_finite, check_entries, check_values, check_vector};
@@ -96,7 +95,7 @@ pub fn cartesian_force(
     finite_or_overflow(eq19(k_s, spherical, damping, velocity), "force")
 }
 
-/// The servo's per-tick call, eqs 14-19: the force (world axes, N) that
+/// Eqs. 14-19, the servo's per-tick call: the force (world axes, N) that
 /// holds a fingertip at `fingertip` (m, world) moving at
 /// `fingertip_velocity` (m/s, world) to `setpoint` about `frame`.
 ///
@@ -130,8 +129,7 @@ pub fn spherical_force(
     frame.validate()?;
     setpoint.validate()?;
 
-    let r = frame.to_frame(&displacement(fingertip, &frame.origin));
-    let coords = SphericalCoords::from_displacement(&r, setpoint.theta_o)?;
+    let coords = frame.coords_of(fingertip, setpoint.theta_o)?;
     let error = finite_or_overflow(eq15(&coords, setpoint), "error")?;
     let spherical = finite_or_overflow(eq16(&error, setpoint), "spherical force")?;
     let velocity = match &frame.origin_velocity {

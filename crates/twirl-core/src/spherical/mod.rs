@@ -53,6 +53,6 @@ mod setpoint;
 
 pub use coords::{MIN_RADIUS_M, POLE_SIN_PHI, SphericalCoords, displacement};
 pub use error::SphericalError;
-pub use frame::{SphericalFrame, spherical_to_cartesian};
+pub use frame::{SphericalFrame, cartesian_to_spherical, spherical_to_cartesian};
 pub use law::{SphericalForce, cartesian_force, spherical_error, spherical_force, stiffness_force};
 pub use setpoint::SphericalSetpoint;

@@ -6,7 +6,8 @@ use nalgebra::Vector3;
 use super::SphericalError;
 use crate::finite::{check_values, check_vector};
 
-/// A fingertip's spherical set point, bias force and gains.
+/// A fingertip's spherical set point, bias force and gains: r_o, theta_o,
+/// phi_o of eq 15, F_o and the diagonal stiffness of eq 16, k_v of eq 19.
 ///
 /// The bias and stiffness are (r, theta, phi) components. A positive radial
 /// bias `bias.x` pushes the fingertip toward the origin ("apply a force

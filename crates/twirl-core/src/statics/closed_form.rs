@@ -33,7 +33,8 @@ use super::planar::{angle_between, length, perp};
 use super::{Contact, GraspLoad, MIN_FINGER_SEPARATION, StaticsError};
 use crate::trig::sin_cos;
 
-/// A grasp in the polar representation of Figure 2-1, about finger 2.
+/// A grasp in the polar representation of Figure 2-1 about finger 2, and
+/// the closed forms of eqs 7-10 and 12 on it (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PolarGrasp {
     f1r: f32,
@@ -47,7 +48,9 @@ pub struct PolarGrasp {
 }
 
 impl PolarGrasp {
-    /// The polar quantities of a grasp (contacts in the order finger 1, 2, 3).
+    /// Eqs. 2 and 5: the polar quantities of a grasp (contacts in the order
+    /// finger 1, 2, 3): `r_o` and `alpha1'` of eq 5, `psi`, and finger 3's
+    /// force in its polar frame about finger 2 (eq 2).
     ///
     /// When finger 3 sits on finger 2 (`r_3 = 0`) the polar frame of finger
     /// 3 is taken as `(n_2, t_2)`, i.e. `theta3 = 0`.
@@ -108,22 +111,23 @@ impl PolarGrasp {
         self.alpha1
     }
 
-    /// `psi` (rad): the angle from `n_2` to `-n_1`.
+    /// `psi` (rad, Figure 2-1 and eq 5): the angle from `n_2` to `-n_1`.
     pub fn psi(&self) -> f32 {
         self.psi
     }
 
-    /// `|r_3|` (m): the distance from finger 2 to finger 3.
+    /// Eq. 7's `|r_3|` (m): the distance from finger 2 to finger 3.
     pub fn r3(&self) -> f32 {
         self.r3
     }
 
-    /// `theta3` (rad): the angle from `n_2` to `r_3`.
+    /// `theta3` (rad, eq 10): the angle from `n_2` to `r_3`.
     pub fn theta3(&self) -> f32 {
         self.theta3
     }
 
-    /// `(F3r, F3theta)` (N): finger 3's force in its polar frame about finger 2 (eq 2).
+    /// Eq. 2: `(F3r, F3theta)` (N), finger 3's force in its polar frame
+    /// about finger 2.
     pub fn f3_polar(&self) -> (f32, f32) {
         (self.f3r, self.f3_theta)
     }
@@ -137,7 +141,8 @@ impl PolarGrasp {
     /// Eq. 8: `F1theta = -(r_3 / r_o) F3theta cos(alpha1')` (N), the reaction
     /// at finger 1 that balances finger 3's moment about finger 2.
     pub fn f1_theta(&self) -> f32 {
-        -self.k() * libm::cosf(self.alpha1)
+        let (_, c) = sin_cos(self.alpha1);
+        -self.k() * c
     }
 
     /// Eq. 9: finger 1's `(F1n, F1t)` (N).
@@ -150,7 +155,7 @@ impl PolarGrasp {
     /// Eqs. 10 and 12 (re-derived from eq 3, `F2 = -(F1 + F3)`): finger 2's
     /// `(F2n, F2t)` (N), finger 3 on either side of the object.
     pub fn finger2_components(&self) -> (f32, f32) {
-        let ca = libm::cosf(self.alpha1);
+        let (_, ca) = sin_cos(self.alpha1);
         let (sg, cg) = sin_cos(self.psi + self.alpha1);
         let (s3, c3) = sin_cos(self.theta3);
         let kc = self.k() * ca;

@@ -83,7 +83,8 @@ pub struct FingerForce {
 }
 
 impl FingerForce {
-    /// Resolves `force` (N, on the object) at `contact`.
+    /// Eq. 11: resolves `force` (N, on the object) at `contact` into its
+    /// normal and tangential components, its force angle and its verdict.
     pub fn at(contact: &Contact, force: Vector2<f32>) -> Self {
         let (normal, tangential) = contact.components(force);
         let state = ContactState::classify(normal, tangential, contact.mu());

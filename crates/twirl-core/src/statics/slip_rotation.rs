@@ -39,7 +39,7 @@ use core::fmt;
 
 use nalgebra::Vector2;
 
-use super::planar::{angle_between, rotate};
+use super::planar::rotate;
 use super::{
     ContactState, FaceContact, Finger, GraspLoad, GraspSolution, StaticsError, solve_grasp,
 };
@@ -159,15 +159,16 @@ impl SlipRotationModel {
     /// side of face 1.
     pub fn new(grasp: &[FaceContact; 3], load: &GraspLoad) -> Result<Self, SlipRotationError> {
         let contacts = grasp.map(|g| *g.contact());
+        // The polar form has checked that fingers 1 and 2 are apart and
+        // finger 2 lies inside face 1 (r_o > 0).
         let polar = super::PolarGrasp::new(&contacts, load)?;
         let [c1, c2, _] = contacts;
-        let push = (c2.position() - c1.position()).normalize();
         Ok(Self {
             grasp: *grasp,
             load: *load,
-            push,
+            push: (c2.position() - c1.position()).normalize(),
             r_o: polar.r_o(),
-            alpha1: angle_between(c1.normal(), push),
+            alpha1: polar.alpha1(),
         })
     }
 
@@ -187,8 +188,8 @@ impl SlipRotationModel {
         self.r_o * (libm::tanf(self.alpha1) - libm::tanf(self.alpha1 - beta))
     }
 
-    /// The rotations (rad) at which finger 1's contact reaches either end of
-    /// face 1, as `(negative, positive)`.
+    /// Eq. 5 inverted: the rotations (rad) at which finger 1's contact
+    /// reaches either end of face 1, as `(negative, positive)`.
     pub fn beta_limits(&self) -> (f32, f32) {
         let c1 = self.grasp[0].contact();
         let face = self.grasp[0].face();
@@ -199,7 +200,9 @@ impl SlipRotationModel {
         (beta_at(t1.dot(&face.end())), beta_at(t1.dot(&face.start())))
     }
 
-    /// Eq. 5: the grasp after a rotation `beta` (rad) about finger 2.
+    /// Eq. 5: the grasp after a rotation `beta` (rad) about finger 2, finger
+    /// 1's contact where the line of F1r meets face 1,
+    /// `|r_1| = r_o / cos(alpha1 - beta)`.
     ///
     /// # Errors
     /// [`SlipRotationError::FaceExhausted`] when finger 1's contact would lie

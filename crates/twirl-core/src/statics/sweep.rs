@@ -27,7 +27,7 @@ fn fraction(i: usize, samples: usize) -> f32 {
     }
 }
 
-/// Figure 2-2: the grasp for `samples` values of finger 3's force spaced
+/// Figure 2-2, eqs 9-11 plotted: the grasp for `samples` values of finger 3's force spaced
 /// evenly from `f3_start` to `f3_end` (N), both included; F1r fixed.
 ///
 /// For the paper's plot take `f3_start = 0` and `f3_end` along the
@@ -58,7 +58,7 @@ pub fn f3_sweep(
     }))
 }
 
-/// Figure 2-3: the grasp at `samples` rotations spaced evenly from 0 to
+/// Figure 2-3, eqs 5 and 8-11 against rotation: the grasp at `samples` rotations spaced evenly from 0 to
 /// `beta_end` (rad), both included. Rotations past the end of finger 1's
 /// face yield [`SlipRotationError::FaceExhausted`].
 pub fn rotation_sweep(

@@ -2,7 +2,7 @@
 
 use nalgebra::{Rotation3, Vector3};
 use twirl_core::spherical::{
-    SphericalCoords, SphericalError, SphericalSetpoint, spherical_to_cartesian,
+    SphericalCoords, SphericalError, SphericalFrame, SphericalSetpoint, spherical_to_cartesian,
 };
 
 /// Where a finger's spherical origin sits. Resolved to a world point afresh
@@ -82,9 +82,10 @@ impl FingerSetpoint {
         }
     }
 
-    /// The Cartesian point the set point holds the fingertip to, for an
-    /// origin at `origin_m` (world): `origin - R^T (r_o u(theta_o, phi_o))`,
-    /// u the unit vector along r (fingertip to origin).
+    /// Eq. 14 inverted: the Cartesian point the set point holds the
+    /// fingertip to, for an origin at `origin_m` (world):
+    /// `origin - R^T (r_o u(theta_o, phi_o))`, u the unit vector along r
+    /// (fingertip to origin).
     ///
     /// Uses a sine and cosine of each angle: for logging, gait transitions
     /// and tests, not the servo tick.
@@ -92,15 +93,12 @@ impl FingerSetpoint {
         &self,
         origin_m: &Vector3<f32>,
     ) -> Result<Vector3<f32>, SphericalError> {
-        let coords = self.target_coords()?;
-        Ok(origin_m
-            - self
-                .orientation
-                .inverse_transform_vector(&coords.displacement()))
+        let frame = SphericalFrame::at(*origin_m).with_orientation(self.orientation);
+        Ok(frame.point_at(&self.target_coords()?))
     }
 
-    /// The bias force F_o as a world vector at the target (`K_s F_o` with
-    /// K_s at the target, eq 18): the force the finger exerts when it sits
+    /// Eq. 18 at the target: the bias force F_o as a world vector
+    /// (`R^T K_s F_o`, K_s at the target): the force the finger exerts when it sits
     /// on its target. Trig as in [`Self::cartesian_target`].
     pub fn cartesian_bias(&self) -> Result<Vector3<f32>, SphericalError> {
         let k_s = spherical_to_cartesian(&self.target_coords()?);

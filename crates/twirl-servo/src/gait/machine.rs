@@ -4,7 +4,7 @@ use core::f32::consts::TAU;
 
 use nalgebra::Vector3;
 use twirl_core::angle::wrap_angle;
-use twirl_core::spherical::spherical_to_cartesian;
+use twirl_core::spherical::cartesian_to_spherical;
 use twirl_core::trig::sin_cos;
 
 use super::config::GaitConfig;
@@ -485,7 +485,7 @@ impl Gait {
             (p, n * c.sweep_lone_force_n),
         ] {
             let coords = coords_of(&x[finger], &estimate.centre, &o, "fingertip on the centre")?;
-            let bias = spherical_to_cartesian(&coords).transpose() * (o * inward);
+            let bias = cartesian_to_spherical(&coords, &(o * inward));
             let plan = Plan {
                 origin: PlanOrigin::Centre,
                 r: Profile::Const(coords.r()),

@@ -2,7 +2,7 @@
 //! with time: an origin and profiles of r_o, theta_o and phi_o.
 
 use nalgebra::{Rotation3, Vector3};
-use twirl_core::spherical::{SphericalCoords, SphericalSetpoint};
+use twirl_core::spherical::{SphericalCoords, SphericalFrame, SphericalSetpoint};
 
 use super::error::GaitError;
 use crate::force_servo::{FingerSetpoint, Origin};
@@ -136,14 +136,17 @@ impl Plan {
 }
 
 /// The spherical coordinates of world point `point` about `origin` in the
-/// frame of `orientation` (r from the point to the origin, eq 14).
+/// frame of `orientation` (eqs 14 and 17, r from the point to the origin);
+/// `what` names the point for the error when it sits on the origin.
 pub(super) fn coords_of(
     point: &Vector3<f32>,
     origin: &Vector3<f32>,
     orientation: &Rotation3<f32>,
     what: &'static str,
 ) -> Result<SphericalCoords, GaitError> {
-    SphericalCoords::from_displacement(&(orientation * (origin - point)), 0.0)
+    SphericalFrame::at(*origin)
+        .with_orientation(*orientation)
+        .coords_of(point, 0.0)
         .map_err(|_| GaitError::Degenerate { what })
 }
 

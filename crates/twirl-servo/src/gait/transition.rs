@@ -13,7 +13,7 @@
 
 use nalgebra::{Rotation3, Vector3};
 use twirl_core::angle::wrap_angle;
-use twirl_core::spherical::{SphericalSetpoint, spherical_to_cartesian};
+use twirl_core::spherical::{SphericalSetpoint, cartesian_to_spherical};
 
 use super::plan::{coords_of, smoothstep};
 use crate::force_servo::FingerSetpoint;
@@ -38,7 +38,7 @@ impl Blend {
         let target = last.cartesian_target(last_origin).ok()?;
         let bias_world = last.cartesian_bias().ok()?;
         let c = coords_of(&target, new_origin, orientation, "blend").ok()?;
-        let bias = spherical_to_cartesian(&c).transpose() * (orientation * bias_world);
+        let bias = cartesian_to_spherical(&c, &(orientation * bias_world));
         Some(Self {
             start: SphericalSetpoint {
                 r_o: c.r(),
