@@ -3,6 +3,7 @@
 use core::fmt;
 
 use twirl_core::finger::{HandGeometryError, KinematicsError};
+use twirl_core::finite::NotFinite;
 use twirl_core::spherical::SphericalError;
 
 /// What went wrong for one finger in a servo tick.
@@ -28,6 +29,12 @@ pub enum ServoErrorKind {
         /// Its value.
         value: f32,
     },
+}
+
+impl From<NotFinite> for ServoErrorKind {
+    fn from(NotFinite { field, value }: NotFinite) -> Self {
+        Self::Input { field, value }
+    }
 }
 
 /// A servo tick failed for `finger`.

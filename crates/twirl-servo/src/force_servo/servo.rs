@@ -2,6 +2,7 @@
 
 use nalgebra::Vector3;
 use twirl_core::finger::{FingerKinematics, HandGeometry};
+use twirl_core::finite::check_entries;
 use twirl_core::spherical::{SphericalForce, SphericalFrame, spherical_force};
 
 use super::error::{ForceServoSetupError, ServoConfigError, ServoError, ServoErrorKind};
@@ -153,12 +154,7 @@ impl ForceServo {
                 &input.joint_angles[finger],
                 Vector3::from(input.joint_velocities[finger]),
             );
-            if let Some(&value) = qd.iter().find(|v| !v.is_finite()) {
-                return Err(fail(ServoErrorKind::Input {
-                    field: "joint_velocities",
-                    value,
-                }));
-            }
+            check_entries("joint_velocities", qd.iter()).map_err(|e| fail(e.into()))?;
             let k = geometry
                 .kinematics(q)
                 .map_err(|e| fail(ServoErrorKind::Kinematics(e)))?;
@@ -196,12 +192,7 @@ impl ForceServo {
         let fail = |kind| ServoError { finger, kind };
         match *origin {
             Origin::World(p) => {
-                if let Some(&value) = p.iter().find(|v| !v.is_finite()) {
-                    return Err(fail(ServoErrorKind::Input {
-                        field: "origin",
-                        value,
-                    }));
-                }
+                check_entries("origin", p.iter()).map_err(|e| fail(e.into()))?;
                 Ok((p, Vector3::zeros()))
             }
             Origin::Fingertip(index) => {
@@ -216,13 +207,8 @@ impl ForceServo {
             Origin::ObjectCentre => {
                 let object = object.ok_or(fail(ServoErrorKind::NoObjectEstimate))?;
                 let centre = object.pose.translation.vector;
-                let all = centre.iter().chain(object.velocity.iter());
-                if let Some(&value) = all.clone().find(|v| !v.is_finite()) {
-                    return Err(fail(ServoErrorKind::Input {
-                        field: "object",
-                        value,
-                    }));
-                }
+                check_entries("object", centre.iter().chain(&object.velocity))
+                    .map_err(|e| fail(e.into()))?;
                 Ok((centre, object.velocity))
             }
         }
@@ -300,9 +286,7 @@ fn distal_moment(
             return Err((field, value));
         }
     }
-    if let Some(&value) = hold.direction.iter().find(|v| !v.is_finite()) {
-        return Err(("distal.direction", value));
-    }
+    check_entries("distal.direction", hold.direction.iter()).map_err(|e| (e.field, e.value))?;
     Ok(
         distal.cross(&hold.direction) * hold.stiffness_nm_per_rad
             - omega * hold.damping_nms_per_rad,

@@ -3,6 +3,7 @@
 use core::f32::consts::{FRAC_PI_3, PI};
 
 use nalgebra::Rotation3;
+use twirl_core::finite::{NotFinite, check_entries};
 
 use super::error::GaitError;
 use super::roles::{FixedFinger, Roles};
@@ -247,12 +248,7 @@ impl GaitConfig {
                 value: self.first_roles.h as f32,
             });
         }
-        if let Some(&value) = self.orientation.matrix().iter().find(|v| !v.is_finite()) {
-            return Err(GaitError::Config {
-                field: "orientation",
-                value,
-            });
-        }
-        Ok(())
+        check_entries("orientation", self.orientation.matrix().iter())
+            .map_err(|NotFinite { field, value }| GaitError::Config { field, value })
     }
 }

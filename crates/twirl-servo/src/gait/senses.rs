@@ -1,6 +1,7 @@
 //! What the gait may sense: only what the controller itself measures.
 
 use nalgebra::{Vector3, Vector4};
+use twirl_core::finite::{NotFinite, check_entries};
 
 use super::error::GaitError;
 use crate::force_servo::{ContactLocation, HandPose, ObjectEstimate};
@@ -48,24 +49,12 @@ impl Senses {
     }
 
     pub(super) fn validate(&self) -> Result<(), GaitError> {
-        let vectors = self.fingertips.iter().map(|v| ("fingertips", v)).chain(
-            self.fingertip_velocities
-                .iter()
-                .map(|v| ("fingertip_velocities", v)),
-        );
-        for (field, v) in vectors {
-            if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
-                return Err(GaitError::Senses { field, value });
-            }
-        }
+        let senses = |NotFinite { field, value }| GaitError::Senses { field, value };
+        check_entries("fingertips", self.fingertips.iter().flatten()).map_err(senses)?;
+        let velocities = self.fingertip_velocities.iter().flatten();
+        check_entries("fingertip_velocities", velocities).map_err(senses)?;
         if let Some(object) = &self.object {
-            let c = object.pose.translation.vector;
-            if let Some(&value) = c.iter().find(|x| !x.is_finite()) {
-                return Err(GaitError::Senses {
-                    field: "object",
-                    value,
-                });
-            }
+            check_entries("object", object.pose.translation.vector.iter()).map_err(senses)?;
         }
         Ok(())
     }
