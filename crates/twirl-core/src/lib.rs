@@ -7,6 +7,8 @@ pub mod angle;
 pub mod contact;
 pub mod finger;
 pub mod finite;
+#[cfg(feature = "proptest")]
+pub mod proptest_strategies;
 pub mod spherical;
 pub mod statics;
 pub mod trig;

@@ -11,6 +11,7 @@ use twirl_core::contact::{
     actual_force, condition_number,
 };
 use twirl_core::finger::{ElbowBranch, FingerGeometry, HandGeometry, StanfordJplHandLayout};
+use twirl_core::proptest_strategies::{finger_geometry, joint_angles, stanford_jpl_finger};
 
 fn default_thumb() -> (FingerGeometry, [f32; 3], Vector3<f32>) {
     let layout = StanfordJplHandLayout::default();
@@ -51,7 +52,7 @@ proptest! {
 
     #[test]
     fn contact_jacobian_is_the_derivative_of_the_contact_point(
-        g in any_finger(), q in joint_angles(), (l, th, r) in contact(),
+        g in finger_geometry(), q in joint_angles(), (l, th, r) in contact(),
     ) {
         let k = g.kinematics(&q).unwrap();
         let c = ContactLocation { length: l as f32, angle: th as f32, radius: r as f32 };
@@ -66,7 +67,7 @@ proptest! {
 
     /// Eq 22 with the actual contact equal to the assumed one returns F_d.
     #[test]
-    fn assumed_contact_returns_the_desired_force(g in stanford_finger(), q in joint_angles(), f in force()) {
+    fn assumed_contact_returns_the_desired_force(g in stanford_jpl_finger(), q in joint_angles(), f in force()) {
         let a = ForceErrorAnalysis::new(&g, &q, &f).unwrap();
         prop_assume!(condition_number(&a.kinematics().jacobian) < DEFAULT_MAX_CONDITION);
         let back = a.actual_force(&ContactLocation::assumed(&g)).unwrap().force;
@@ -78,7 +79,7 @@ proptest! {
 
     /// Eq 22 against an f64 evaluation with independent Jacobians.
     #[test]
-    fn actual_force_matches_f64(g in stanford_finger(), q in joint_angles(), f in force(), (l, th, r) in contact()) {
+    fn actual_force_matches_f64(g in stanford_jpl_finger(), q in joint_angles(), f in force(), (l, th, r) in contact()) {
         let a = ForceErrorAnalysis::new(&g, &q, &f).unwrap();
         let c = ContactLocation { length: l as f32, angle: th as f32, radius: r as f32 };
         if let Ok(actual) = a.actual_force(&c) {
@@ -92,7 +93,7 @@ proptest! {
     /// The classification against an independent f64 finite difference of
     /// the tangential force along the fingertip.
     #[test]
-    fn stability_is_classified_right(g in stanford_finger(), q in joint_angles(), f in force(), th in -3.1f64..3.1, r in 0.0f64..0.01) {
+    fn stability_is_classified_right(g in stanford_jpl_finger(), q in joint_angles(), f in force(), th in -3.1f64..3.1, r in 0.0f64..0.01) {
         let a = ForceErrorAnalysis::new(&g, &q, &f).unwrap();
         let Ok(s) = a.stability(th as f32, r as f32) else { return Ok(()); };
         let lf = f64::from(g.contact_length());
@@ -119,7 +120,7 @@ proptest! {
     /// (stability module docs): divergent where the cotangent is positive.
     #[test]
     fn pad_force_sensitivity_is_cot_bend_over_lf(
-        g in stanford_finger(), q1 in -3.1f32..3.1, q2 in -3.1f32..3.1,
+        g in stanford_jpl_finger(), q1 in -3.1f32..3.1, q2 in -3.1f32..3.1,
         q3 in prop_oneof![0.15f32..1.42, 1.72f32..3.0, -3.0f32..-1.72, -1.42f32..-0.15],
         push in 0.1f32..5.0,
     ) {
@@ -142,7 +143,7 @@ proptest! {
     /// and 3, l = -r_f cot(q3), and eq 22 refuses it.
     #[test]
     fn singular_point_on_a_bent_back_fingertip(
-        g in stanford_finger(), q1 in -3.1f32..3.1, q2 in -3.1f32..3.1, q3 in -1.4f32..-0.2, r in 0.002f32..0.012,
+        g in stanford_jpl_finger(), q1 in -3.1f32..3.1, q2 in -3.1f32..3.1, q3 in -1.4f32..-0.2, r in 0.002f32..0.012,
     ) {
         let q = [q1, q2, q3];
         let expected = -r * libm::cosf(q3) / libm::sinf(q3);
@@ -162,7 +163,7 @@ proptest! {
     }
 
     #[test]
-    fn bad_inputs_are_errors(g in stanford_finger(), q in joint_angles(), i in 0usize..3, bad in prop_oneof![Just(f32::NAN), Just(f32::INFINITY), Just(f32::NEG_INFINITY)]) {
+    fn bad_inputs_are_errors(g in stanford_jpl_finger(), q in joint_angles(), i in 0usize..3, bad in prop_oneof![Just(f32::NAN), Just(f32::INFINITY), Just(f32::NEG_INFINITY)]) {
         let mut f = Vector3::new(0.0, 1.0, 0.0);
         f[i] = bad;
         let e = ForceErrorAnalysis::new(&g, &q, &f).unwrap_err();

@@ -1,14 +1,14 @@
 //! Inverse kinematics: round trips, branches, workspace errors; and the
 //! default hands.
 
-mod finger_support;
-
-use finger_support::*;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use twirl_core::finger::{
     ElbowBranch, FingerGeometry, HandGeometry, InverseKinematicsError, Layout, PlanarHandLayout,
     StanfordJplHandLayout,
+};
+use twirl_core::proptest_strategies::{
+    joint_angles, planar_finger, stanford_jpl_finger, stanford_jpl_structured_finger, unit_vector3,
 };
 
 const BRANCHES: [ElbowBranch; 2] = [ElbowBranch::Flexed, ElbowBranch::Extended];
@@ -29,7 +29,7 @@ proptest! {
     #![proptest_config(ProptestConfig { max_global_rejects: 1 << 20, ..ProptestConfig::with_cases(400) })]
 
     #[test]
-    fn stanford_round_trip_both_branches(g in stanford_finger(), q in joint_angles()) {
+    fn stanford_round_trip_both_branches(g in stanford_jpl_finger(), q in joint_angles()) {
         let target = tip(&g, &q);
         for branch in BRANCHES {
             let q_ik = g.inverse_kinematics_stanford_jpl(&target, branch).unwrap();
@@ -44,7 +44,7 @@ proptest! {
     /// zero, the branch its joint 3 bend has.
     #[test]
     fn stanford_recovers_the_posture(
-        g in stanford_finger(),
+        g in stanford_jpl_finger(),
         q1 in -1.4f32..1.4,
         q2 in -3.0f32..3.0,
         q3 in prop_oneof![0.1f32..3.0, -3.0f32..-0.1],
@@ -65,7 +65,7 @@ proptest! {
     /// The closed form needs only joints 2 and 3 parallel and joint 1 not:
     /// any axes and links of that kind round-trip.
     #[test]
-    fn general_stanford_structure_round_trips(g in general_stanford_finger(), q in joint_angles()) {
+    fn general_stanford_structure_round_trips(g in stanford_jpl_structured_finger(), q in joint_angles()) {
         let target = tip(&g, &q);
         // Keep 1 mm inside the in-plane annulus: where it coincides with a
         // tangency of joint 1's plane the problem is ill-conditioned in f32.
@@ -96,7 +96,7 @@ proptest! {
 
     /// A target farther than the finger can stretch is refused, naming it.
     #[test]
-    fn beyond_reach_is_refused(g in stanford_finger(), dir in unit_vector(), extra in 0.001f32..1.0) {
+    fn beyond_reach_is_refused(g in stanford_jpl_finger(), dir in unit_vector3(), extra in 0.001f32..1.0) {
         let d = g.joints[1].link.norm() + g.joints[2].link.norm();
         let joint2 = g.kinematics(&[0.0; 3]).unwrap().joint_positions[1];
         let target = joint2 + dir * (d + extra);
@@ -134,7 +134,7 @@ proptest! {
     /// Whatever the input, an answer is finite angles that reach, or an
     /// error.
     #[test]
-    fn never_nan(g in stanford_finger(), t in [any::<f32>(), any::<f32>(), any::<f32>()], small in [-0.2f32..0.2, -0.2f32..0.2, -0.2f32..0.2]) {
+    fn never_nan(g in stanford_jpl_finger(), t in [any::<f32>(), any::<f32>(), any::<f32>()], small in [-0.2f32..0.2, -0.2f32..0.2, -0.2f32..0.2]) {
         for target in [Vector3::from(t), Vector3::from(small)] {
             for branch in BRANCHES {
                 if let Ok(q) = g.inverse_kinematics_stanford_jpl(&target, branch) {

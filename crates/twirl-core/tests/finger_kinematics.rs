@@ -9,6 +9,7 @@ use proptest::prelude::*;
 use twirl_core::finger::{
     FingerGeometry, GeometryError, HandGeometry, KinematicsError, joint_torques,
 };
+use twirl_core::proptest_strategies::{finger_geometry, joint_angles};
 
 fn scale(g: &FingerGeometry) -> f64 {
     g.joints
@@ -22,7 +23,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
     #[test]
-    fn tip_joints_and_axes_match_f64(g in any_finger(), q in joint_angles()) {
+    fn tip_joints_and_axes_match_f64(g in finger_geometry(), q in joint_angles()) {
         let k = g.kinematics(&q).unwrap();
         let r = fk64(&g, &q64(&q));
         let tol = 2e-6 * (1.0 + scale(&g));
@@ -40,7 +41,7 @@ proptest! {
     }
 
     #[test]
-    fn jacobian_is_the_derivative_of_the_tip(g in any_finger(), q in joint_angles()) {
+    fn jacobian_is_the_derivative_of_the_tip(g in finger_geometry(), q in joint_angles()) {
         let k = g.kinematics(&q).unwrap();
         let q = q64(&q);
         for i in 0..3 {
@@ -55,7 +56,7 @@ proptest! {
     /// the f64 kinematics.
     #[test]
     fn virtual_work(
-        g in any_finger(),
+        g in finger_geometry(),
         q in joint_angles(),
         qdot in [-2.0f64..2.0, -2.0f64..2.0, -2.0f64..2.0],
         f in (-5.0f32..5.0, -5.0f32..5.0, -5.0f32..5.0),
@@ -76,7 +77,7 @@ proptest! {
     /// distal rotation.
     #[test]
     fn wrench_virtual_work(
-        g in any_finger(),
+        g in finger_geometry(),
         q in joint_angles(),
         qdot in [-2.0f64..2.0, -2.0f64..2.0, -2.0f64..2.0],
         f in (-5.0f32..5.0, -5.0f32..5.0, -5.0f32..5.0),
@@ -100,7 +101,7 @@ proptest! {
     }
 
     #[test]
-    fn huge_finite_angles_stay_finite(g in any_finger(), q in [any::<f32>(), any::<f32>(), any::<f32>()]) {
+    fn huge_finite_angles_stay_finite(g in finger_geometry(), q in [any::<f32>(), any::<f32>(), any::<f32>()]) {
         match g.kinematics(&q) {
             Ok(k) => {
                 prop_assert!(k.tip.iter().chain(k.jacobian.iter()).all(|v| v.is_finite()));
@@ -115,7 +116,7 @@ proptest! {
     }
 
     #[test]
-    fn torques_reject_non_finite_force(g in any_finger(), q in joint_angles(), i in 0usize..3, bad in prop_oneof![Just(f32::NAN), Just(f32::INFINITY), Just(f32::NEG_INFINITY)]) {
+    fn torques_reject_non_finite_force(g in finger_geometry(), q in joint_angles(), i in 0usize..3, bad in prop_oneof![Just(f32::NAN), Just(f32::INFINITY), Just(f32::NEG_INFINITY)]) {
         let k = g.kinematics(&q).unwrap();
         let mut force = Vector3::new(1.0, 2.0, 3.0);
         force[i] = bad;

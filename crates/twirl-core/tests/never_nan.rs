@@ -2,9 +2,6 @@
 //! (huge, tiny, zero, NaN, infinite) in otherwise valid structures: an
 //! error, or a result with no NaN or infinity in it, and never a panic.
 
-mod finger_support;
-
-use finger_support::any_finger;
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 use proptest::prelude::*;
 use twirl_core::contact::{ContactLocation, ForceErrorAnalysis, actual_force};
@@ -12,6 +9,7 @@ use twirl_core::finger::{
     ElbowBranch, FingerGeometry, PlanarDimensions, PlanarHandLayout, StanfordJplDimensions,
     StanfordJplHandLayout,
 };
+use twirl_core::proptest_strategies::{finger_geometry, finite_f32 as finite, wild_f32 as wild};
 use twirl_core::spherical::{
     SphericalCoords, SphericalFrame, SphericalSetpoint, cartesian_force, spherical_error,
     spherical_to_cartesian, stiffness_force,
@@ -20,31 +18,6 @@ use twirl_core::statics::{
     Contact, Face, FaceContact, GraspLoad, PolarGrasp, SlipRotationModel, f3_sweep,
     opposition_angle, rotation_sweep, solve_grasp, two_finger_grasp_holds,
 };
-
-/// Finite numbers, mostly ordinary, often huge or tiny.
-fn finite() -> BoxedStrategy<f32> {
-    prop_oneof![
-        3 => -0.1f32..0.1,
-        1 => Just(0.0f32),
-        1 => Just(f32::MAX),
-        1 => Just(-f32::MAX),
-        1 => prop_oneof![-3e38f32..-1e18, 1e18f32..3e38],
-        1 => prop_oneof![-1e-30f32..-1e-45, 1e-45f32..1e-30],
-        1 => proptest::num::f32::NORMAL,
-    ]
-    .boxed()
-}
-
-/// [`finite`], or now and then NaN or an infinity.
-fn wild() -> BoxedStrategy<f32> {
-    prop_oneof![
-        8 => finite(),
-        1 => Just(f32::NAN),
-        1 => Just(f32::INFINITY),
-        1 => Just(f32::NEG_INFINITY),
-    ]
-    .boxed()
-}
 
 fn wild2() -> impl Strategy<Value = Vector2<f32>> {
     [wild(), wild()].prop_map(Vector2::from)
@@ -185,7 +158,7 @@ proptest! {
     }
 
     #[test]
-    fn finger_kinematics_and_inverse(g in any_finger(), scale in wild(), q in [wild(), wild(), wild()], target in wild3(), force in wild3(), moment in wild3(), dir in wild3()) {
+    fn finger_kinematics_and_inverse(g in finger_geometry(), scale in wild(), q in [wild(), wild(), wild()], target in wild3(), force in wild3(), moment in wild3(), dir in wild3()) {
         // Scale a valid finger's lengths to the wild magnitude.
         let mut g = g;
         for j in &mut g.joints {
@@ -249,7 +222,7 @@ proptest! {
     }
 
     #[test]
-    fn contact_force_errors(g in any_finger(), q in [-3.0f32..3.0, -3.0f32..3.0, -3.0f32..3.0], force in wild3(), c in wild3(), j in [wild(), wild(), wild(), wild(), wild(), wild(), wild(), wild(), wild()], max_condition in wild()) {
+    fn contact_force_errors(g in finger_geometry(), q in [-3.0f32..3.0, -3.0f32..3.0, -3.0f32..3.0], force in wild3(), c in wild3(), j in [wild(), wild(), wild(), wild(), wild(), wild(), wild(), wild(), wild()], max_condition in wild()) {
         if let Ok(a) = ForceErrorAnalysis::new(&g, &q, &force) {
             prop_assert!(finite3(&a.joint_torques()));
             let contact = ContactLocation { length: c.x, angle: c.y, radius: c.z };

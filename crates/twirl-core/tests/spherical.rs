@@ -2,50 +2,16 @@
 
 use core::f32::consts::{FRAC_PI_2, PI};
 
-use nalgebra::{Rotation3, Unit, Vector3};
+use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
+use twirl_core::proptest_strategies::{
+    rotation3, spherical_frame, spherical_setpoint, vector3, wild_f32,
+};
 use twirl_core::spherical::{
     MIN_RADIUS_M, SphericalCoords, SphericalError, SphericalFrame, SphericalSetpoint,
     cartesian_force, displacement, spherical_error, spherical_force, spherical_to_cartesian,
     stiffness_force,
 };
-
-fn vec3(range: core::ops::Range<f32>) -> impl Strategy<Value = Vector3<f32>> {
-    prop::array::uniform3(range).prop_map(Vector3::from)
-}
-
-fn rotation() -> impl Strategy<Value = Rotation3<f32>> {
-    (vec3(-1.0..1.0), -PI..PI).prop_filter_map("axis", |(axis, angle)| {
-        Unit::try_new(axis, 1e-3).map(|a| Rotation3::from_axis_angle(&a, angle))
-    })
-}
-
-fn frame() -> impl Strategy<Value = SphericalFrame> {
-    (vec3(-0.2..0.2), rotation())
-        .prop_map(|(origin, orientation)| SphericalFrame::at(origin).with_orientation(orientation))
-}
-
-/// Valid set points of a servo's size.
-fn setpoint() -> impl Strategy<Value = SphericalSetpoint> {
-    (
-        0.01f32..0.2,
-        -10.0f32..10.0,
-        0.0f32..=PI,
-        vec3(-5.0..5.0),
-        vec3(1.0..1000.0),
-        0.0f32..10.0,
-    )
-        .prop_map(
-            |(r_o, theta_o, phi_o, bias, stiffness, damping)| SphericalSetpoint {
-                r_o,
-                theta_o,
-                phi_o,
-                bias,
-                stiffness,
-                damping,
-            },
-        )
-}
 
 /// The world position where the fingertip meets its set point.
 fn target(frame: &SphericalFrame, sp: &SphericalSetpoint) -> Vector3<f32> {
@@ -65,7 +31,7 @@ proptest! {
     /// move, k times its length. (No bias here: a bias turns with the axes,
     /// which is geometry, not stiffness.)
     #[test]
-    fn every_stiffness_axis_restores(frame in frame(), mut sp in setpoint(), e in 1e-3f32..1e-2) {
+    fn every_stiffness_axis_restores(frame in spherical_frame(), mut sp in spherical_setpoint(), e in 1e-3f32..1e-2) {
         sp.phi_o = sp.phi_o.clamp(0.2, PI - 0.2);
         sp.bias = Vector3::zeros();
         let p0 = target(&frame, &sp);
@@ -89,7 +55,7 @@ proptest! {
 
     /// At the set point the force is the bias, along the frame's axes.
     #[test]
-    fn at_the_set_point_only_the_bias_acts(frame in frame(), mut sp in setpoint()) {
+    fn at_the_set_point_only_the_bias_acts(frame in spherical_frame(), mut sp in spherical_setpoint()) {
         sp.phi_o = sp.phi_o.clamp(0.01, PI - 0.01);
         let axes = spherical_to_cartesian(&SphericalCoords::from_angles(sp.r_o, sp.theta_o, sp.phi_o).unwrap());
         let f = force(&target(&frame, &sp), &frame, &sp);
@@ -99,7 +65,7 @@ proptest! {
     /// A positive radial bias alone pushes the fingertip straight at the origin.
     #[test]
     fn positive_radial_bias_points_toward_the_origin(
-        frame in frame(), tip in vec3(-0.2..0.2), b in 0.01f32..10.0, sp in setpoint(),
+        frame in spherical_frame(), tip in vector3(-0.2..0.2), b in 0.01f32..10.0, sp in spherical_setpoint(),
     ) {
         let to_origin = frame.origin - tip;
         prop_assume!(to_origin.norm() > 1e-3);
@@ -109,7 +75,7 @@ proptest! {
     }
 
     #[test]
-    fn k_s_is_orthonormal_and_left_handed(r in vec3(-1.0..1.0)) {
+    fn k_s_is_orthonormal_and_left_handed(r in vector3(-1.0..1.0)) {
         prop_assume!(r.norm() > 1e-3);
         let k = spherical_to_cartesian(&SphericalCoords::from_displacement(&r, 0.0).unwrap());
         prop_assert!((k.transpose() * k - nalgebra::Matrix3::identity()).abs().max() < 1e-6);
@@ -131,7 +97,7 @@ proptest! {
     }
 
     #[test]
-    fn coordinates_round_trip(r in vec3(-1.0..1.0), theta_at_pole in -10.0f32..10.0) {
+    fn coordinates_round_trip(r in vector3(-1.0..1.0), theta_at_pole in -10.0f32..10.0) {
         prop_assume!(r.norm() > 1e-3);
         let c = SphericalCoords::from_displacement(&r, theta_at_pole).unwrap();
         prop_assert!((c.displacement() - r).norm() < 1e-6 * r.norm().max(1e-3) * 4.0);
@@ -153,9 +119,9 @@ proptest! {
     /// finite force, never a NaN and never a panic.
     #[test]
     fn never_nan(
-        tip in prop::array::uniform3(wild()), vel in prop::array::uniform3(wild()),
-        origin in prop::array::uniform3(wild()), origin_vel in prop::option::of(prop::array::uniform3(wild())),
-        fields in prop::array::uniform10(wild()), rot in rotation(), bad_rot in any::<bool>(),
+        tip in prop::array::uniform3(wild_f32()), vel in prop::array::uniform3(wild_f32()),
+        origin in prop::array::uniform3(wild_f32()), origin_vel in prop::option::of(prop::array::uniform3(wild_f32())),
+        fields in prop::array::uniform10(wild_f32()), rot in rotation3(), bad_rot in any::<bool>(),
     ) {
         let [r_o, theta_o, phi_o, b0, b1, b2, k0, k1, k2, damping] = fields;
         let sp = SphericalSetpoint {
@@ -184,7 +150,7 @@ proptest! {
     /// On the polar axis theta is undefined; the force is finite, has no
     /// theta error, and equals the limit along the set point's meridian.
     #[test]
-    fn pole_is_finite_and_continuous_along_theta_o(mut sp in setpoint(), above in any::<bool>(), dist in 0.01f32..0.2) {
+    fn pole_is_finite_and_continuous_along_theta_o(mut sp in spherical_setpoint(), above in any::<bool>(), dist in 0.01f32..0.2) {
         sp.damping = 0.0;
         let frame = SphericalFrame::at(Vector3::zeros());
         let phi = if above { 0.0 } else { PI };
@@ -203,7 +169,7 @@ proptest! {
     /// same way: the frame's orientation is what turns twirling into pitching.
     #[test]
     fn rotating_scene_and_frame_rotates_the_force(
-        frame in frame(), sp in setpoint(), tip in vec3(-0.2..0.2), vel in vec3(-1.0..1.0), turn in rotation(),
+        frame in spherical_frame(), sp in spherical_setpoint(), tip in vector3(-0.2..0.2), vel in vector3(-1.0..1.0), turn in rotation3(),
     ) {
         prop_assume!((tip - frame.origin).norm() > 1e-2);
         let f = spherical_force(&tip, &vel, &frame, &sp).unwrap().force;
@@ -214,7 +180,7 @@ proptest! {
 
     /// The per-equation functions give what the combined call gives.
     #[test]
-    fn equations_compose_into_the_combined_call(frame in frame(), sp in setpoint(), tip in vec3(-0.2..0.2), vel in vec3(-1.0..1.0)) {
+    fn equations_compose_into_the_combined_call(frame in spherical_frame(), sp in spherical_setpoint(), tip in vector3(-0.2..0.2), vel in vector3(-1.0..1.0)) {
         prop_assume!((tip - frame.origin).norm() > 1e-3);
         let out = spherical_force(&tip, &vel, &frame, &sp).unwrap();
         let coords = SphericalCoords::from_displacement(&frame.to_frame(&displacement(&tip, &frame.origin)), sp.theta_o).unwrap();
@@ -226,21 +192,6 @@ proptest! {
         let fs = cartesian_force(&spherical_to_cartesian(&coords), &f, sp.damping, &frame.to_frame(&vel)).unwrap();
         prop_assert!((frame.to_world(&fs) - out.force).norm() <= 1e-5 * (1.0 + out.force.norm()));
     }
-}
-
-/// Mostly ordinary numbers, often the awkward ones.
-fn wild() -> impl Strategy<Value = f32> {
-    prop_oneof![
-        4 => -1.0f32..1.0,
-        1 => Just(0.0f32),
-        1 => Just(f32::NAN),
-        1 => Just(f32::INFINITY),
-        1 => Just(f32::NEG_INFINITY),
-        1 => Just(f32::MAX),
-        1 => Just(-1e30f32),
-        1 => Just(1e-30f32),
-        1 => proptest::num::f32::ANY,
-    ]
 }
 
 fn hold() -> SphericalSetpoint {

@@ -4,7 +4,8 @@ mod statics_support;
 
 use nalgebra::Vector2;
 use proptest::prelude::*;
-use statics_support::{Bar, Side, any_contact, any_grasp, contacts, force_at, residuals};
+use statics_support::{Bar, Side, contacts, force_at, residuals};
+use twirl_core::proptest_strategies::{contact, grasp};
 use twirl_core::statics::{
     Contact, ContactState, Finger, GraspLoad, PolarGrasp, SlideDirection, StaticsError, f3_sweep,
     solve_grasp,
@@ -51,7 +52,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
 
     #[test]
-    fn forces_and_moments_balance((contacts, load) in any_grasp()) {
+    fn forces_and_moments_balance((contacts, load) in grasp()) {
         let s = solve_grasp(&contacts, &load).unwrap();
         for point in [Vector2::zeros(), contacts[1].position(), Vector2::new(0.1, -0.07)] {
             let (force, moment) = residuals(&contacts, &s, point);
@@ -67,7 +68,7 @@ proptest! {
     }
 
     #[test]
-    fn closed_forms_equal_the_solver((contacts, load) in any_grasp()) {
+    fn closed_forms_equal_the_solver((contacts, load) in grasp()) {
         let Ok(polar) = PolarGrasp::new(&contacts, &load) else {
             // Only grasps with finger 2 on the inner side of face 1 have a polar form.
             prop_assert!(contacts[0].normal().dot(&(contacts[1].position() - contacts[0].position())) <= 0.0);
@@ -288,7 +289,7 @@ proptest! {
     }
 
     #[test]
-    fn contacts_from_any_normal_direction_are_unit(c in any_contact()) {
+    fn contacts_from_any_normal_direction_are_unit(c in contact()) {
         prop_assert!((c.normal().norm() - 1.0).abs() < 1e-6);
         prop_assert!(c.normal().dot(&c.tangent()).abs() < 1e-6);
         prop_assert!((c.normal().x * c.tangent().y - c.normal().y * c.tangent().x - 1.0).abs() < 1e-6);

@@ -1,10 +1,9 @@
 //! Shared by the finger and contact tests: an independent f64 forward
-//! kinematics and proptest strategies for finger geometries.
+//! kinematics (the strategies are `twirl_core::proptest_strategies`).
 #![allow(dead_code)]
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
-use proptest::prelude::*;
-use twirl_core::finger::{FingerGeometry, Joint, PlanarDimensions, StanfordJplDimensions};
+use nalgebra::{Matrix3, Vector3};
+use twirl_core::finger::FingerGeometry;
 
 pub type V64 = Vector3<f64>;
 pub type M64 = Matrix3<f64>;
@@ -71,122 +70,4 @@ pub fn d_dq(f: impl Fn(&[f64; 3]) -> V64, q: &[f64; 3], i: usize) -> V64 {
     a[i] += h;
     b[i] -= h;
     (f(&a) - f(&b)) / (2.0 * h)
-}
-
-pub fn unit_vector() -> impl Strategy<Value = Vector3<f32>> {
-    (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0)
-        .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.05)
-        .prop_map(|(x, y, z)| Vector3::new(x, y, z).normalize())
-}
-
-pub fn rotation() -> impl Strategy<Value = Rotation3<f32>> {
-    (unit_vector(), -3.1f32..3.1).prop_map(|(axis, angle)| {
-        Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle)
-    })
-}
-
-pub fn position() -> impl Strategy<Value = Vector3<f32>> {
-    (-0.2f32..0.2, -0.2f32..0.2, -0.2f32..0.2).prop_map(|(x, y, z)| Vector3::new(x, y, z))
-}
-
-pub fn link() -> impl Strategy<Value = Vector3<f32>> {
-    (-0.07f32..0.07, -0.07f32..0.07, -0.07f32..0.07).prop_map(|(x, y, z)| Vector3::new(x, y, z))
-}
-
-pub fn joint_angles() -> impl Strategy<Value = [f32; 3]> {
-    [-3.1f32..3.1, -3.1f32..3.1, -3.1f32..3.1]
-}
-
-/// Any valid finger: random axes, links and base pose.
-pub fn any_finger() -> impl Strategy<Value = FingerGeometry> {
-    (
-        position(),
-        rotation(),
-        [unit_vector(), unit_vector(), unit_vector()],
-        [link(), link(), link()],
-        0.0f32..0.02,
-        0.0f32..0.01,
-    )
-        .prop_map(
-            |(base_position, base_rotation, axes, links, extra, fingertip_radius)| {
-                let joints = [0, 1, 2].map(|i| Joint {
-                    axis: axes[i],
-                    link: links[i],
-                });
-                FingerGeometry {
-                    base_position,
-                    base_rotation,
-                    joints,
-                    distal_length: links[2].norm() + extra,
-                    fingertip_radius,
-                }
-            },
-        )
-        .prop_filter("valid", |g| g.validate().is_ok())
-}
-
-/// Joints 2 and 3 parallel, joint 1 any other direction, any links: the
-/// structure the Stanford/JPL closed form needs, more general than the
-/// constructor's.
-pub fn general_stanford_finger() -> impl Strategy<Value = FingerGeometry> {
-    (any_finger(), unit_vector())
-        .prop_map(|(mut g, a2)| {
-            g.joints[1].axis = a2;
-            g.joints[2].axis = a2;
-            g
-        })
-        .prop_filter("structure", |g| {
-            let a = g.joints[1].axis;
-            let inplane = |l: &Vector3<f32>| (l - a * a.dot(l)).norm();
-            g.joints[0].axis.cross(&a).norm() > 0.2
-                && inplane(&g.joints[1].link) > 0.01
-                && inplane(&g.joints[2].link) > 0.01
-                && g.validate().is_ok()
-        })
-}
-
-pub fn stanford_dimensions() -> impl Strategy<Value = StanfordJplDimensions> {
-    (
-        0.0f32..0.04,
-        0.02f32..0.08,
-        0.02f32..0.08,
-        0.0f32..0.02,
-        0.0f32..0.012,
-    )
-        .prop_map(
-            |(knuckle_offset, middle_length, contact_length, extra, fingertip_radius)| {
-                StanfordJplDimensions {
-                    knuckle_offset,
-                    middle_length,
-                    contact_length,
-                    distal_length: contact_length + extra,
-                    fingertip_radius,
-                }
-            },
-        )
-}
-
-pub fn stanford_finger() -> impl Strategy<Value = FingerGeometry> {
-    (position(), rotation(), stanford_dimensions())
-        .prop_map(|(p, r, d)| FingerGeometry::stanford_jpl(p, r, &d).expect("valid dimensions"))
-}
-
-pub fn planar_finger() -> impl Strategy<Value = FingerGeometry> {
-    (
-        position(),
-        rotation(),
-        [0.02f32..0.08, 0.02f32..0.08, 0.01f32..0.05],
-        0.0f32..0.01,
-    )
-        .prop_map(|(p, r, link_lengths, fingertip_radius)| {
-            FingerGeometry::planar(
-                p,
-                r,
-                &PlanarDimensions {
-                    link_lengths,
-                    fingertip_radius,
-                },
-            )
-            .expect("valid dimensions")
-        })
 }

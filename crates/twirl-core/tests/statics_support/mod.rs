@@ -1,40 +1,8 @@
-//! Shared strategies and checks for the statics integration tests.
+//! Shared geometry and checks for the statics integration tests.
 #![allow(dead_code)]
 
 use nalgebra::Vector2;
-use proptest::prelude::*;
-use twirl_core::statics::{Contact, Face, FaceContact, GraspLoad, GraspSolution};
-
-/// Contacts anywhere within 5 cm, any normal direction, mu in [0, 1.5].
-pub fn any_contact() -> impl Strategy<Value = Contact> {
-    (-0.05f32..0.05, -0.05f32..0.05, -3.2f32..3.2, 0.0f32..1.5).prop_map(|(x, y, a, mu)| {
-        Contact::new(Vector2::new(x, y), Vector2::new(a.cos(), a.sin()), mu).unwrap()
-    })
-}
-
-/// Three arbitrary contacts with fingers 1 and 2 at least 1 mm apart, and a load.
-pub fn any_grasp() -> impl Strategy<Value = ([Contact; 3], GraspLoad)> {
-    (
-        any_contact(),
-        any_contact(),
-        any_contact(),
-        0.05f32..10.0,
-        -5.0f32..5.0,
-        -5.0f32..5.0,
-    )
-        .prop_filter("fingers 1 and 2 apart", |(c1, c2, ..)| {
-            (c1.position() - c2.position()).norm() > 1e-3
-        })
-        .prop_map(|(c1, c2, c3, f1r, x, y)| {
-            (
-                [c1, c2, c3],
-                GraspLoad {
-                    f1r,
-                    f3: Vector2::new(x, y),
-                },
-            )
-        })
-}
+use twirl_core::statics::{Contact, Face, FaceContact, GraspSolution};
 
 /// Which face of a parallel-edged bar finger 3 shares.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
