@@ -260,15 +260,16 @@ impl ForceServo {
     }
 }
 
-/// `v` scaled down to norm `max` if longer.
+/// `v` (finite) scaled down to norm `max` if longer.
 #[inline]
 fn limit_norm(v: Vector3<f32>, max: f32) -> Vector3<f32> {
-    let n2 = v.norm_squared();
-    if n2 > max * max {
-        v * (max / libm::sqrtf(n2))
-    } else {
-        v
+    if v.norm_squared() <= max * max {
+        return v;
     }
+    // Divided by its largest component first: the square of a finite
+    // force above 1.8e19 N overflows f32.
+    let unit = v / v.amax();
+    unit * (max / libm::sqrtf(unit.norm_squared()))
 }
 
 /// The distal hold's moment, N m (see [`DistalHold`]).

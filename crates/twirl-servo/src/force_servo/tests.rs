@@ -4,6 +4,7 @@ use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
 use std::string::ToString;
 use twirl_core::finger::{FingerGeometry, HandGeometry, PlanarDimensions, StanfordJplHandLayout};
+use twirl_core::proptest_strategies::wild_f32;
 use twirl_core::spherical::{
     SphericalCoords, SphericalFrame, SphericalSetpoint, spherical_force, spherical_to_cartesian,
 };
@@ -377,4 +378,74 @@ fn cartesian_target_and_bias_invert_the_set_point() {
     // A radial bias points from the target to the origin.
     let b = sp.cartesian_bias().unwrap();
     assert!((b - (origin - point).normalize()).norm() < 1e-5);
+}
+
+proptest! {
+    /// Any joint angles, velocities and set point numbers, NaN, infinite
+    /// and huge ones included: an error naming a finger, or finite torques
+    /// and forces within the limit. Never a panic.
+    #[test]
+    fn any_input_gives_an_error_or_finite_torques(
+        q in prop::array::uniform9(wild_f32()),
+        qd in prop::array::uniform9(wild_f32()),
+        fields in prop::array::uniform12(wild_f32()),
+        origin in prop_oneof![
+            prop::array::uniform3(wild_f32()).prop_map(|p| Origin::World(p.into())),
+            (0usize..4).prop_map(Origin::Fingertip),
+        ],
+        damping_reference in prop_oneof![Just(DampingReference::World), Just(DampingReference::Origin)],
+    ) {
+        let servo = ForceServo::new(StanfordJplHandLayout::default().hand().unwrap(), ServoConfig::default()).unwrap();
+        let nominal = StanfordJplHandLayout::default().nominal_joint_angles();
+        // Half the time near the nominal posture, so that whole ticks succeed.
+        let angles = core::array::from_fn(|f| core::array::from_fn(|j| {
+            let v = q[3 * f + j];
+            if fields[11] > 0.0 { nominal[f][j] + v.clamp(-0.2, 0.2) } else { v }
+        }));
+        let velocities = core::array::from_fn(|f| core::array::from_fn(|j| qd[3 * f + j]));
+        let input = HandInput::new(angles, velocities);
+        let [r_o, theta_o, phi_o, b0, b1, b2, k0, k1, k2, damping, hold, _] = fields;
+        let sp = FingerSetpoint {
+            damping_reference,
+            distal: (hold > 1.0).then_some(DistalHold {
+                direction: Vector3::new(b0, b1, b2),
+                stiffness_nm_per_rad: k0,
+                damping_nms_per_rad: damping,
+            }),
+            ..FingerSetpoint::new(origin, SphericalSetpoint {
+                r_o, theta_o, phi_o,
+                bias: Vector3::new(b0, b1, b2),
+                stiffness: Vector3::new(k0, k1, k2),
+                damping,
+            })
+        };
+        let setpoints = [sp, FingerSetpoint { origin: Origin::World(Vector3::zeros()), ..sp }, sp];
+        match servo.tick(&input, &setpoints) {
+            Ok(out) => {
+                for f in out.fingers {
+                    prop_assert!(f.torques.iter().chain(&f.force).all(|v| v.is_finite()), "{f:?}");
+                    prop_assert!(f.force.norm() <= servo.config().max_force_n * (1.0 + 1e-5));
+                }
+            }
+            Err(e) => {
+                prop_assert!(e.finger < 3);
+                prop_assert!(!e.to_string().is_empty());
+            }
+        }
+    }
+}
+
+#[test]
+fn the_force_limit_holds_for_forces_whose_square_overflows() {
+    // 1e30 N of bias: F_s is finite, |F_s|^2 is not.
+    let servo = ForceServo::new(planar_hand(), ServoConfig::default()).unwrap();
+    let sp = FingerSetpoint::new(
+        Origin::World(Vector3::new(0.195, 0.0, 0.0)),
+        setpoint(0.05, 0.0, [1e30, 1e30, 0.0], [0.0; 3], 0.0),
+    );
+    let input = HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    let f = servo.tick(&input, &[sp, idle(), idle()]).unwrap().fingers[0];
+    assert!((f.force.norm() - 5.0).abs() < 1e-5, "{}", f.force);
+    let direction = (f.spherical.force / f.spherical.force.amax()).normalize();
+    assert!((f.force.normalize() - direction).norm() < 1e-6);
 }

@@ -7,6 +7,7 @@
 use super::*;
 use core::f32::consts::{PI, TAU};
 use nalgebra::{Rotation3, Vector3};
+use std::string::ToString;
 use std::vec;
 use std::vec::Vec;
 
@@ -480,4 +481,42 @@ fn an_object_estimate_replaces_the_centre_estimate() {
     });
     gait.update(DT, &senses).unwrap();
     assert!((gait.status().centre_estimate - Vector3::new(0.001, 0.002, 0.0)).norm() < 1e-7);
+}
+
+proptest::proptest! {
+    /// Fingertips jolted anywhere (wild numbers included) and any time
+    /// step, at any point of a run: an error, or finite set points that
+    /// the servo accepts. Never a panic.
+    #[test]
+    fn any_senses_give_an_error_or_valid_setpoints(
+        jolts in proptest::collection::vec(
+            (0usize..3, proptest::array::uniform3(twirl_core::proptest_strategies::wild_f32()), twirl_core::proptest_strategies::wild_f32()),
+            1..6,
+        ),
+        ticks_before in 0usize..1500,
+    ) {
+        let config = GaitConfig::default();
+        let mut bar = Bar::new(&config);
+        let mut gait = Gait::new(config, &bar.senses()).unwrap();
+        for _ in 0..ticks_before {
+            let senses = bar.senses();
+            let setpoints = gait.update(DT, &senses).unwrap();
+            bar.step(&gait, &setpoints, &senses);
+        }
+        for (finger, jolt, dt) in jolts {
+            let mut senses = bar.senses();
+            senses.fingertips[finger] += Vector3::from(jolt);
+            match gait.update(dt, &senses) {
+                Ok(setpoints) => {
+                    for sp in &setpoints {
+                        proptest::prop_assert!(sp.spherical.validate().is_ok(), "{sp:?}");
+                        if let Origin::World(p) = sp.origin {
+                            proptest::prop_assert!(p.iter().all(|v| v.is_finite()));
+                        }
+                    }
+                }
+                Err(e) => proptest::prop_assert!(!e.to_string().is_empty()),
+            }
+        }
+    }
 }

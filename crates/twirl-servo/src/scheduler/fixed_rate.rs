@@ -103,7 +103,8 @@ impl<C: MonotonicClock, const N: usize> Scheduler<C, N> {
             OverrunPolicy::CatchUp { max_burst } => u64::from(max_burst.max(1)),
         };
         let to_run = behind.saturating_add(1).min(burst);
-        let skipped = behind + 1 - to_run;
+        // to_run >= 1: written so that behind = u64::MAX cannot overflow.
+        let skipped = behind - (to_run - 1);
         if skipped > 0 {
             self.skip(skipped);
         }

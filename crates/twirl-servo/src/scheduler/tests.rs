@@ -328,3 +328,42 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    /// Extreme clocks (a 1 ns base, calls up to u64::MAX ns late, a clock
+    /// that jumps back): no panic or overflow, at most one burst run per
+    /// call, and the next release never moves backward.
+    #[test]
+    fn extreme_times_never_panic(
+        times in proptest::collection::vec(prop_oneof![any::<u64>(), Just(u64::MAX), Just(0u64)], 1..8),
+        base_period_ns in prop_oneof![Just(1u64), 1u64..1000, Just(u64::MAX / 4)],
+        divisor in prop_oneof![Just(1u32), 2u32..7, Just(u32::MAX)],
+        burst in prop_oneof![Just(0u32), 1u32..5, Just(u32::MAX)],
+        catch_up in any::<bool>(),
+    ) {
+        let config = SchedulerConfig {
+            base_period_ns,
+            groups: [RateGroup::every(1), RateGroup::every(divisor)],
+            overrun_policy: if catch_up {
+                OverrunPolicy::CatchUp { max_burst: burst.min(64) }
+            } else {
+                OverrunPolicy::Skip
+            },
+        };
+        let clock = ManualClock::new(0);
+        let Ok(mut s) = Scheduler::new(config, &clock, 0) else {
+            // Only a divisor whose period overflows u64 is refused.
+            prop_assert!(base_period_ns.checked_mul(u64::from(divisor)).is_none());
+            return Ok(());
+        };
+        let mut runs = 0u64;
+        for now in times {
+            clock.set_ns(now);
+            let release = s.next_release_ns();
+            let out = s.tick(now, &mut |_: &Release| runs += 1);
+            prop_assert!(out.ticks_run <= burst.clamp(1, 64));
+            prop_assert!(s.next_release_ns() >= release);
+        }
+        prop_assert!(runs <= 2 * s.ticks_run());
+    }
+}

@@ -69,6 +69,12 @@ pub enum TendonError {
         /// The value given.
         value: f32,
     },
+    /// The tension servo's command overflowed f32 without a sign (huge
+    /// tension errors over a tiny time step): no command is safe to send.
+    ServoOverflow {
+        /// The tendon (0-based).
+        tendon: usize,
+    },
     /// Tension servo gains that are not finite and non-negative (the
     /// capstan radius and the motor torque limit must be positive).
     Gain {
@@ -130,6 +136,10 @@ impl fmt::Display for TendonError {
             } => {
                 write!(f, "{name}[{tendon}] = {value}: must be finite (dt_s > 0)")
             }
+            Self::ServoOverflow { tendon } => write!(
+                f,
+                "motor command[{tendon}] overflowed f32: tension errors too large for dt_s"
+            ),
             Self::Gain { name, value } => {
                 write!(
                     f,

@@ -90,6 +90,11 @@ impl TensionServo {
     /// desired and measured tensions (N) after `dt_s` seconds. The first
     /// step after construction or [`TensionServo::reset`] has no derivative
     /// term. On an error the state is unchanged.
+    ///
+    /// # Errors
+    /// [`TendonError::ServoInput`] for a non-finite tension or a `dt_s`
+    /// not finite and positive; [`TendonError::ServoOverflow`] when finite
+    /// inputs overflow into a command with no sign.
     pub fn step(
         &mut self,
         desired_n: &Vector4<f32>,
@@ -119,9 +124,15 @@ impl TensionServo {
             Some(last) => (error - last) / dt_s,
             None => Vector4::zeros(),
         };
+        let pull_n = desired_n + error * g.kp + rate * g.kd_s;
+        // Finite inputs can still overflow (a tension error beyond f32, a
+        // derivative over a tiny dt_s); infinities clamp to the limit, but
+        // inf - inf or inf * 0 leaves no sign to clamp.
+        if let Some(tendon) = pull_n.iter().position(|p| p.is_nan()) {
+            return Err(TendonError::ServoOverflow { tendon });
+        }
         self.last_error_n = Some(error);
         let limit = g.max_motor_torque_nm;
-        Ok((desired_n + error * g.kp + rate * g.kd_s)
-            .map(|pull_n| (g.capstan_radius_m * pull_n).clamp(-limit, limit)))
+        Ok(pull_n.map(|pull_n| (g.capstan_radius_m * pull_n).clamp(-limit, limit)))
     }
 }

@@ -265,3 +265,57 @@ fn high_gain_shrinks_the_stiction_error() {
     assert!((steady_error(0.0) - stiction_n).abs() < 1e-3);
     assert!((steady_error(4.0) - stiction_n / 5.0).abs() < 1e-3);
 }
+
+proptest! {
+    /// Any torques and tensions, huge and non-finite ones included: an
+    /// error, or tensions within the limits and commands within the motor
+    /// limit. Never a NaN, never a panic; an error leaves the servo as it was.
+    #[test]
+    fn any_input_gives_an_error_or_bounded_output(
+        tau in prop::array::uniform3(twirl_core::proptest_strategies::wild_f32()),
+        desired in prop::array::uniform4(twirl_core::proptest_strategies::wild_f32()),
+        measured in prop::array::uniform4(twirl_core::proptest_strategies::wild_f32()),
+        dts in prop::array::uniform2(twirl_core::proptest_strategies::wild_f32()),
+        kd_s in prop_oneof![Just(0.0f32), 0.0f32..1.0],
+    ) {
+        let finger = FingerTendons::default();
+        if let Ok(t) = finger.tensions(&Vector3::from(tau)) {
+            prop_assert!(t.iter().all(|&x| x >= finger.limits.min_n && x <= finger.limits.max_n));
+        }
+        let gains = TensionPdGains { kd_s, ..TensionPdGains::default() };
+        let mut servo = TensionServo::new(gains).unwrap();
+        let (desired, measured) = (Vector4::from(desired), Vector4::from(measured));
+        for dt in dts {
+            let before = servo;
+            match servo.step(&desired, &measured, dt) {
+                Ok(command) => prop_assert!(
+                    command.iter().all(|c| c.abs() <= gains.max_motor_torque_nm),
+                    "{command}"
+                ),
+                Err(e) => {
+                    prop_assert_eq!(servo, before);
+                    prop_assert!(!e.to_string().is_empty());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn an_overflowing_command_is_an_error_not_a_nan() {
+    // The tension error overflows to +inf and kd = 0: inf * 0 has no sign.
+    let gains = TensionPdGains {
+        kd_s: 0.0,
+        ..TensionPdGains::default()
+    };
+    let mut servo = TensionServo::new(gains).unwrap();
+    let desired = Vector4::repeat(f32::MAX);
+    let measured = Vector4::repeat(-f32::MAX);
+    servo.step(&desired, &measured, 0.01).unwrap_or_default();
+    let before = servo;
+    assert_eq!(
+        servo.step(&desired, &measured, 0.01),
+        Err(TendonError::ServoOverflow { tendon: 0 })
+    );
+    assert_eq!(servo, before);
+}
