@@ -1,4 +1,12 @@
 //! Angle helpers shared by the statics and the spherical servo.
+//!
+//! ```
+//! use core::f32::consts::PI;
+//! use twirl_core::angle::wrap_angle;
+//! // The spherical servo's theta error takes the short way round.
+//! assert!((wrap_angle(3.0 - (-3.0)) - (6.0 - 2.0 * PI)).abs() < 1e-6);
+//! assert_eq!(wrap_angle(-PI), PI);
+//! ```
 
 use core::f32::consts::{PI, TAU};
 

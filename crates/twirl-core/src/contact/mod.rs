@@ -17,6 +17,25 @@
 //! The planar stand-in cannot push along its joint axes, so its 3x3 J' is
 //! singular everywhere and eq 22 reports [`ContactError::Singular`] for it:
 //! section 4 is an analysis of the Stanford/JPL finger.
+//!
+//! ```
+//! use twirl_core::contact::{ForceErrorAnalysis, StabilityClass};
+//! use twirl_core::finger::{HandGeometry, StanfordJplHandLayout};
+//!
+//! // The default thumb pressing the bar with 1 N along the face normal.
+//! let layout = StanfordJplHandLayout::default();
+//! let thumb = HandGeometry::default().fingers[0];
+//! let (_, normal) = layout.nominal_contacts()[0];
+//! let a = ForceErrorAnalysis::new(&thumb, &layout.nominal_joint_angles()[0], &normal)?;
+//! // Bent back by 45 degrees: a contact offset is pulled back (Figure 4-2).
+//! let pad = thumb.fingertip_radius;
+//! assert_eq!(a.stability(0.0, pad)?.class, StabilityClass::Convergent);
+//! // The singular point, r_f cot 45 deg = 5 mm from joint 3, is far behind
+//! // the nominal contact at l_f = 50 mm.
+//! let singular = a.singular_point(0.0, pad)?.unwrap();
+//! assert!((singular - 0.005).abs() < 1e-4);
+//! # Ok::<(), twirl_core::contact::ContactError>(())
+//! ```
 
 mod error;
 mod force_error;
