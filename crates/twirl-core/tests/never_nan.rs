@@ -99,7 +99,7 @@ proptest! {
         if let Some(model) = model {
             let (lo, hi) = model.beta_limits();
             prop_assert!(!lo.is_nan() && !hi.is_nan());
-            prop_assert!(!model.slip_distance(0.0).is_nan());
+            prop_assert!(model.slip_distance(beta).is_ok_and(f32::is_finite) || model.at(beta).is_err());
             if let Ok(r) = model.at(beta) {
                 prop_assert!(finite2(r.finger1_contact) && r.slip_distance.is_finite());
             }

@@ -19,7 +19,8 @@ pub const POLE_SIN_PHI: f32 = 1e-6;
 /// Eq. 14, with r as the text defines it: the vector FROM the fingertip TO
 /// the origin, `r = origin - fingertip` (m). The printed equation has the
 /// reverse sign; with this one eq 16 restores on every axis and a positive
-/// radial bias pushes the fingertip toward the origin.
+/// radial bias pushes the fingertip toward the origin. Plain arithmetic:
+/// NaN in gives NaN out ([`SphericalCoords::from_displacement`] refuses it).
 #[inline]
 pub fn displacement(fingertip: &Vector3<f32>, origin: &Vector3<f32>) -> Vector3<f32> {
     origin - fingertip

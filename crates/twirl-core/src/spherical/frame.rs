@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use super::{SphericalCoords, SphericalError, displacement};
-use crate::finite::{check_entries, check_vector};
+use crate::finite::{all_finite, check_entries, check_vector};
 
 /// Eq. 18: K_s, the transformation from spherical (r, theta, phi)
 /// components to Cartesian ones in the frame's axes:
@@ -28,8 +28,21 @@ pub fn spherical_to_cartesian(coords: &SphericalCoords) -> Matrix3<f32> {
 /// Eq. 18 inverted: the (r, theta, phi) components of `v` (given in the
 /// frame's axes) at `coords`, `K_s^T v` since K_s is orthonormal. How a
 /// Cartesian force is re-expressed as a bias F_o about another origin.
-pub fn cartesian_to_spherical(coords: &SphericalCoords, v: &Vector3<f32>) -> Vector3<f32> {
-    spherical_to_cartesian(coords).tr_mul(v)
+///
+/// # Errors
+/// [`SphericalError::NotFinite`] for a non-finite component of `v`,
+/// [`SphericalError::Overflow`] if the result overflows f32.
+pub fn cartesian_to_spherical(
+    coords: &SphericalCoords,
+    v: &Vector3<f32>,
+) -> Result<Vector3<f32>, SphericalError> {
+    check_vector(v, ["v.x", "v.y", "v.z"])?;
+    let spherical = spherical_to_cartesian(coords).tr_mul(v);
+    if all_finite(&spherical) {
+        Ok(spherical)
+    } else {
+        Err(SphericalError::Overflow { field: "v" })
+    }
 }
 
 /// Where the spherical coordinate system sits and how it is turned.
@@ -92,12 +105,14 @@ impl SphericalFrame {
         }
     }
 
-    /// A world vector in the frame's axes.
+    /// A world vector in the frame's axes (plain arithmetic, NaN in gives
+    /// NaN out: [`validate`](Self::validate) the frame first).
     pub fn to_frame(&self, world: &Vector3<f32>) -> Vector3<f32> {
         self.orientation * world
     }
 
-    /// A vector in the frame's axes back in the world's.
+    /// A vector in the frame's axes back in the world's (plain arithmetic,
+    /// as [`to_frame`](Self::to_frame)).
     pub fn to_world(&self, in_frame: &Vector3<f32>) -> Vector3<f32> {
         self.orientation.inverse_transform_vector(in_frame)
     }
@@ -107,12 +122,14 @@ impl SphericalFrame {
     /// On the polar axis theta is `theta_at_pole` (see [`SphericalCoords`]).
     ///
     /// # Errors
-    /// Those of [`SphericalCoords::from_displacement`].
+    /// Those of [`validate`](Self::validate) and of
+    /// [`SphericalCoords::from_displacement`].
     pub fn coords_of(
         &self,
         point: &Vector3<f32>,
         theta_at_pole: f32,
     ) -> Result<SphericalCoords, SphericalError> {
+        self.validate()?;
         let r = self.to_frame(&displacement(point, &self.origin));
         SphericalCoords::from_displacement(&r, theta_at_pole)
     }
@@ -121,8 +138,18 @@ impl SphericalFrame {
     /// `origin - r` with r turned back to world axes. The inverse of
     /// [`coords_of`](Self::coords_of) up to rounding: how a set point
     /// becomes a Cartesian target.
-    pub fn point_at(&self, coords: &SphericalCoords) -> Vector3<f32> {
-        self.origin - self.to_world(&coords.displacement())
+    ///
+    /// # Errors
+    /// Those of [`validate`](Self::validate), and
+    /// [`SphericalError::Overflow`] if the point overflows f32.
+    pub fn point_at(&self, coords: &SphericalCoords) -> Result<Vector3<f32>, SphericalError> {
+        self.validate()?;
+        let point = self.origin - self.to_world(&coords.displacement());
+        if all_finite(&point) {
+            Ok(point)
+        } else {
+            Err(SphericalError::Overflow { field: "point" })
+        }
     }
 
     /// Checks every field is finite.
@@ -165,9 +192,9 @@ mod tests {
             // r runs from the point to the origin (eq 14 as the text says).
             let r = frame.to_world(&c.displacement());
             assert!((r - (frame.origin - point)).norm() < 1e-7);
-            assert!((frame.point_at(&c) - point).norm() < 1e-7);
+            assert!((frame.point_at(&c).unwrap() - point).norm() < 1e-7);
             let f = Vector3::new(1.0, -2.0, 0.5);
-            let back = cartesian_to_spherical(&c, &(spherical_to_cartesian(&c) * f));
+            let back = cartesian_to_spherical(&c, &(spherical_to_cartesian(&c) * f)).unwrap();
             assert!((back - f).norm() < 1e-6);
         }
         assert!(matches!(

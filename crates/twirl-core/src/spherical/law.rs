@@ -126,7 +126,6 @@ pub fn spherical_force(
             "fingertip_velocity.z",
         ],
     )?;
-    frame.validate()?;
     setpoint.validate()?;
 
     let coords = frame.coords_of(fingertip, setpoint.theta_o)?;

@@ -105,7 +105,7 @@ impl Contact {
     }
 
     /// The normal and tangential components `(F.n, F.t)` of a force on the
-    /// object at this contact (N).
+    /// object at this contact (N). Plain arithmetic: NaN in gives NaN out.
     pub fn components(&self, force: Vector2<f32>) -> (f32, f32) {
         (force.dot(&self.normal), force.dot(&self.tangent()))
     }

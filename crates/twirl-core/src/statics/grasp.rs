@@ -85,6 +85,8 @@ pub struct FingerForce {
 impl FingerForce {
     /// Eq. 11: resolves `force` (N, on the object) at `contact` into its
     /// normal and tangential components, its force angle and its verdict.
+    /// For a finite force (those of [`solve_grasp`](super::solve_grasp)
+    /// are); a NaN force gives NaN components and counts as separating.
     pub fn at(contact: &Contact, force: Vector2<f32>) -> Self {
         let (normal, tangential) = contact.components(force);
         let state = ContactState::classify(normal, tangential, contact.mu());

@@ -184,8 +184,30 @@ impl SlipRotationModel {
 
     /// Eq. 13: finger 1's slide along `t_1` at rotation `beta` (m),
     /// `r_o (tan(alpha1) - tan(alpha1 - beta))`.
-    pub fn slip_distance(&self, beta: f32) -> f32 {
+    ///
+    /// # Errors
+    /// [`SlipRotationError::FaceExhausted`] for a `beta` that
+    /// [`at`](Self::at) refuses (beyond the face, or not finite).
+    pub fn slip_distance(&self, beta: f32) -> Result<f32, SlipRotationError> {
+        self.check_beta(beta)?;
+        Ok(self.eq13(beta))
+    }
+
+    /// Eq. 13, for a `beta` already checked.
+    fn eq13(&self, beta: f32) -> f32 {
         self.r_o * (libm::tanf(self.alpha1) - libm::tanf(self.alpha1 - beta))
+    }
+
+    /// `Ok` when finger 1's contact stays on its face at `beta` (within
+    /// rounding of its ends).
+    fn check_beta(&self, beta: f32) -> Result<(), SlipRotationError> {
+        let (lo, hi) = self.beta_limits();
+        let slack = 1e-6 * (1.0 + hi - lo);
+        if beta >= lo - slack && beta <= hi + slack {
+            Ok(())
+        } else {
+            Err(SlipRotationError::FaceExhausted { beta })
+        }
     }
 
     /// Eq. 5 inverted: the rotations (rad) at which finger 1's contact
@@ -209,11 +231,7 @@ impl SlipRotationModel {
     /// beyond its face (or `beta` is not finite), and the errors of
     /// [`solve_grasp`].
     pub fn at(&self, beta: f32) -> Result<RotatedGrasp, SlipRotationError> {
-        let (lo, hi) = self.beta_limits();
-        let slack = 1e-6 * (1.0 + hi - lo);
-        if !(beta >= lo - slack && beta <= hi + slack) {
-            return Err(SlipRotationError::FaceExhausted { beta });
-        }
+        self.check_beta(beta)?;
         let [g1, g2, g3] = &self.grasp;
         let c1 = g1.contact();
         let push = rotate(self.push, -beta);
@@ -227,7 +245,7 @@ impl SlipRotationModel {
         Ok(RotatedGrasp {
             beta,
             finger1_contact,
-            slip_distance: self.slip_distance(beta),
+            slip_distance: self.eq13(beta),
             solution,
         })
     }

@@ -89,25 +89,39 @@ impl FingerSetpoint {
     ///
     /// Uses a sine and cosine of each angle: for logging, gait transitions
     /// and tests, not the servo tick.
+    ///
+    /// # Errors
+    /// The set point's [validation](SphericalSetpoint::validate) errors, a
+    /// non-finite `origin_m` or orientation, or a target that overflows.
     pub fn cartesian_target(
         &self,
         origin_m: &Vector3<f32>,
     ) -> Result<Vector3<f32>, SphericalError> {
         let frame = SphericalFrame::at(*origin_m).with_orientation(self.orientation);
-        Ok(frame.point_at(&self.target_coords()?))
+        frame.point_at(&self.target_coords()?)
     }
 
     /// Eq. 18 at the target: the bias force F_o as a world vector
-    /// (`R^T K_s F_o`, K_s at the target): the force the finger exerts when it sits
-    /// on its target. Trig as in [`Self::cartesian_target`].
+    /// (`R^T K_s F_o`, K_s at the target): the force the finger exerts when
+    /// it sits on its target. Trig as in [`Self::cartesian_target`].
+    ///
+    /// # Errors
+    /// As [`Self::cartesian_target`].
     pub fn cartesian_bias(&self) -> Result<Vector3<f32>, SphericalError> {
         let k_s = spherical_to_cartesian(&self.target_coords()?);
-        Ok(self
-            .orientation
-            .inverse_transform_vector(&(k_s * self.spherical.bias)))
+        let frame = SphericalFrame::at(Vector3::zeros()).with_orientation(self.orientation);
+        frame.validate()?;
+        let bias = frame.to_world(&(k_s * self.spherical.bias));
+        if bias.iter().all(|v| v.is_finite()) {
+            Ok(bias)
+        } else {
+            Err(SphericalError::Overflow { field: "bias" })
+        }
     }
 
+    /// The target in the set point's own frame, after validating it.
     fn target_coords(&self) -> Result<SphericalCoords, SphericalError> {
+        self.spherical.validate()?;
         let s = &self.spherical;
         // r_o = 0 puts the target on the origin; any direction serves.
         SphericalCoords::from_angles(

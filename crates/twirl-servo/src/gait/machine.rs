@@ -485,7 +485,8 @@ impl Gait {
             (p, n * c.sweep_lone_force_n),
         ] {
             let coords = coords_of(&x[finger], &estimate.centre, &o, "fingertip on the centre")?;
-            let bias = cartesian_to_spherical(&coords, &(o * inward));
+            let bias = cartesian_to_spherical(&coords, &(o * inward))
+                .map_err(|_| GaitError::Degenerate { what: "sweep bias" })?;
             let plan = Plan {
                 origin: PlanOrigin::Centre,
                 r: Profile::Const(coords.r()),

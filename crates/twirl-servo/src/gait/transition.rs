@@ -38,7 +38,7 @@ impl Blend {
         let target = last.cartesian_target(last_origin).ok()?;
         let bias_world = last.cartesian_bias().ok()?;
         let c = coords_of(&target, new_origin, orientation, "blend").ok()?;
-        let bias = cartesian_to_spherical(&c, &(orientation * bias_world));
+        let bias = cartesian_to_spherical(&c, &(orientation * bias_world)).ok()?;
         Some(Self {
             start: SphericalSetpoint {
                 r_o: c.r(),
