@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-# Instructions for one three-finger servo tick: measured 8,480 (README.md); with
+# Instructions for one three-finger servo tick: measured 8,600 (README.md); with
 # libm's sinf/cosf it was 28,040, so a slide back to f64 trig fails here.
 TICK_BUDGET=12000
 TOLERANCE=1e-5

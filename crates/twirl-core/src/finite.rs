@@ -42,6 +42,7 @@ impl fmt::Display for NotFinite {
 impl core::error::Error for NotFinite {}
 
 /// `Ok` if every value is finite, else the first that is not, named.
+#[inline]
 pub fn check_values<const N: usize>(fields: [(&'static str, f32); N]) -> Result<(), NotFinite> {
     match fields.into_iter().find(|(_, value)| !value.is_finite()) {
         Some((field, value)) => Err(NotFinite { field, value }),
@@ -51,6 +52,7 @@ pub fn check_values<const N: usize>(fields: [(&'static str, f32); N]) -> Result<
 
 /// `Ok` if every component of `v` is finite, else the first that is not,
 /// named from `names` (`["tip.x", "tip.y", "tip.z"]`).
+#[inline]
 pub fn check_vector<const N: usize>(
     v: &SVector<f32, N>,
     names: [&'static str; N],
@@ -63,6 +65,7 @@ pub fn check_vector<const N: usize>(
 
 /// `Ok` if every entry (of a matrix, a rotation, ...) is finite, else the
 /// first that is not, under the one name `field`.
+#[inline]
 pub fn check_entries<'a>(
     field: &'static str,
     values: impl IntoIterator<Item = &'a f32>,
@@ -75,8 +78,13 @@ pub fn check_entries<'a>(
 
 /// Whether every value is finite: for results, whose overflow each caller
 /// reports in its own terms.
+#[inline]
 pub fn all_finite<'a>(values: impl IntoIterator<Item = &'a f32>) -> bool {
-    values.into_iter().all(|value| value.is_finite())
+    // No early exit: the servo tick's checks are of a few fixed-size
+    // vectors, for which a branch-free loop is cheapest.
+    values
+        .into_iter()
+        .fold(true, |finite, value| finite & value.is_finite())
 }
 
 #[cfg(test)]

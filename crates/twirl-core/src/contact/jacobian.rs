@@ -88,7 +88,7 @@ impl FingerKinematics {
         let normal = self.pad_direction * c + d.cross(&self.pad_direction) * s;
         let point = self.joint_positions[2] + d * contact.length + normal * contact.radius;
         let jacobian = point_jacobian(&self.joint_axes, &self.joint_positions, &point);
-        if all_finite(point.iter().chain(&jacobian)) {
+        if all_finite(&point) && all_finite(&jacobian) {
             Ok(ContactKinematics {
                 point,
                 jacobian,

@@ -107,12 +107,14 @@ impl SphericalFrame {
 
     /// A world vector in the frame's axes (plain arithmetic, NaN in gives
     /// NaN out: [`validate`](Self::validate) the frame first).
+    #[inline]
     pub fn to_frame(&self, world: &Vector3<f32>) -> Vector3<f32> {
         self.orientation * world
     }
 
     /// A vector in the frame's axes back in the world's (plain arithmetic,
     /// as [`to_frame`](Self::to_frame)).
+    #[inline]
     pub fn to_world(&self, in_frame: &Vector3<f32>) -> Vector3<f32> {
         self.orientation.inverse_transform_vector(in_frame)
     }
@@ -124,6 +126,7 @@ impl SphericalFrame {
     /// # Errors
     /// Those of [`validate`](Self::validate) and of
     /// [`SphericalCoords::from_displacement`].
+    #[inline]
     pub fn coords_of(
         &self,
         point: &Vector3<f32>,

@@ -207,7 +207,8 @@ impl ForceServo {
             Origin::ObjectCentre => {
                 let object = object.ok_or(fail(ServoErrorKind::NoObjectEstimate))?;
                 let centre = object.pose.translation.vector;
-                check_entries("object", centre.iter().chain(&object.velocity))
+                check_entries("object", centre.iter())
+                    .and_then(|()| check_entries("object", object.velocity.iter()))
                     .map_err(|e| fail(e.into()))?;
                 Ok((centre, object.velocity))
             }
@@ -263,13 +264,17 @@ impl ForceServo {
 /// `v` (finite) scaled down to norm `max` if longer.
 #[inline]
 fn limit_norm(v: Vector3<f32>, max: f32) -> Vector3<f32> {
-    if v.norm_squared() <= max * max {
-        return v;
+    let n2 = v.norm_squared();
+    if n2 <= max * max {
+        v
+    } else if n2.is_finite() {
+        v * (max / libm::sqrtf(n2))
+    } else {
+        // The square of a finite force above 1.8e19 N overflows f32:
+        // divide by the largest component first.
+        let unit = v / v.amax();
+        unit * (max / libm::sqrtf(unit.norm_squared()))
     }
-    // Divided by its largest component first: the square of a finite
-    // force above 1.8e19 N overflows f32.
-    let unit = v / v.amax();
-    unit * (max / libm::sqrtf(unit.norm_squared()))
 }
 
 /// The distal hold's moment, N m (see [`DistalHold`]).
