@@ -41,6 +41,20 @@ impl fmt::Display for NotFinite {
 
 impl core::error::Error for NotFinite {}
 
+/// Implements `From<NotFinite>` for error enums with a
+/// `NotFinite { field, value }` variant, so that the checks below work with
+/// `?`.
+macro_rules! from_not_finite {
+    ($($error:ty),+) => {$(
+        impl From<$crate::finite::NotFinite> for $error {
+            fn from($crate::finite::NotFinite { field, value }: $crate::finite::NotFinite) -> Self {
+                Self::NotFinite { field, value }
+            }
+        }
+    )+};
+}
+pub(crate) use from_not_finite;
+
 /// `Ok` if every value is finite, else the first that is not, named.
 #[inline]
 pub fn check_values<const N: usize>(fields: [(&'static str, f32); N]) -> Result<(), NotFinite> {

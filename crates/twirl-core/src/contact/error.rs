@@ -49,7 +49,7 @@ pub enum ContactError {
 impl fmt::Display for ContactError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::NotFinite { field, value } => write!(f, "{field} must be finite, got {value}"),
+            Self::NotFinite { field, value } => NotFinite { field, value }.fmt(f),
             Self::OutOfRange { field, value } => {
                 write!(f, "{field} is out of its range, got {value}")
             }
@@ -83,8 +83,4 @@ impl From<KinematicsError> for ContactError {
     }
 }
 
-impl From<NotFinite> for ContactError {
-    fn from(NotFinite { field, value }: NotFinite) -> Self {
-        Self::NotFinite { field, value }
-    }
-}
+crate::finite::from_not_finite!(ContactError);

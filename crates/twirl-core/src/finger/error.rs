@@ -62,7 +62,7 @@ pub enum GeometryError {
 impl fmt::Display for GeometryError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::NotFinite { field, value } => write!(f, "{field} must be finite, got {value}"),
+            Self::NotFinite { field, value } => NotFinite { field, value }.fmt(f),
             Self::OutOfRange { field, value } => {
                 write!(f, "{field} is out of its range, got {value}")
             }
@@ -120,7 +120,7 @@ pub enum KinematicsError {
 impl fmt::Display for KinematicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::NotFinite { field, value } => write!(f, "{field} must be finite, got {value}"),
+            Self::NotFinite { field, value } => NotFinite { field, value }.fmt(f),
             Self::Overflow { field } => write!(f, "{field} overflowed f32"),
             Self::Geometry(e) => write!(f, "finger geometry: {e}"),
         }
@@ -215,7 +215,7 @@ fn xyz(v: &[f32; 3]) -> impl fmt::Display + '_ {
 impl fmt::Display for InverseKinematicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NotFinite { field, value } => write!(f, "{field} must be finite, got {value}"),
+            &Self::NotFinite { field, value } => NotFinite { field, value }.fmt(f),
             Self::OutOfReach {
                 target,
                 distance,
@@ -253,20 +253,4 @@ impl From<GeometryError> for InverseKinematicsError {
     }
 }
 
-impl From<NotFinite> for GeometryError {
-    fn from(NotFinite { field, value }: NotFinite) -> Self {
-        Self::NotFinite { field, value }
-    }
-}
-
-impl From<NotFinite> for KinematicsError {
-    fn from(NotFinite { field, value }: NotFinite) -> Self {
-        Self::NotFinite { field, value }
-    }
-}
-
-impl From<NotFinite> for InverseKinematicsError {
-    fn from(NotFinite { field, value }: NotFinite) -> Self {
-        Self::NotFinite { field, value }
-    }
-}
+crate::finite::from_not_finite!(GeometryError, KinematicsError, InverseKinematicsError);

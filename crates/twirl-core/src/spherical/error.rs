@@ -49,7 +49,7 @@ pub enum SphericalError {
 impl fmt::Display for SphericalError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::NotFinite { field, value } => write!(f, "{field} must be finite, got {value}"),
+            Self::NotFinite { field, value } => NotFinite { field, value }.fmt(f),
             Self::Negative { field, value } => write!(f, "{field} must be >= 0, got {value}"),
             Self::PolarAngleOutOfRange { field, value } => {
                 write!(f, "{field} must lie in [0, pi] rad, got {value}")
@@ -66,8 +66,4 @@ impl fmt::Display for SphericalError {
 
 impl core::error::Error for SphericalError {}
 
-impl From<NotFinite> for SphericalError {
-    fn from(NotFinite { field, value }: NotFinite) -> Self {
-        Self::NotFinite { field, value }
-    }
-}
+crate::finite::from_not_finite!(SphericalError);
