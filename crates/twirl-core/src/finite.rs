@@ -55,6 +55,55 @@ macro_rules! from_not_finite {
 }
 pub(crate) use from_not_finite;
 
+/// The message of an input outside its range, naming it and its value:
+/// the `OutOfRange` arm of every [`input_error_enum`]'s `Display`.
+pub(crate) fn write_out_of_range(
+    f: &mut fmt::Formatter<'_>,
+    field: &'static str,
+    value: f32,
+) -> fmt::Result {
+    write!(f, "{field} is out of its range, got {value}")
+}
+
+/// Declares an input error enum whose first two variants are the shared
+/// `NotFinite { field, value }` and `OutOfRange { field, value }`, each
+/// documented with the caller's examples of `field`, and implements
+/// `From<NotFinite>` for it. The caller writes the other variants and the
+/// `Display`, whose two shared arms show [`NotFinite`] and
+/// [`write_out_of_range`].
+macro_rules! input_error_enum {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident {
+            not_finite: $not_finite:literal,
+            out_of_range: $out_of_range:literal,
+            $($variants:tt)*
+        }
+    ) => {
+        $(#[$meta])*
+        $vis enum $name {
+            #[doc = concat!("An input is NaN or infinite (", $not_finite, ").")]
+            NotFinite {
+                /// The offending input.
+                field: &'static str,
+                /// Its value.
+                value: f32,
+            },
+            #[doc = concat!("An input is outside its range (", $out_of_range, ").")]
+            OutOfRange {
+                /// The offending input.
+                field: &'static str,
+                /// Its value.
+                value: f32,
+            },
+            $($variants)*
+        }
+
+        $crate::finite::from_not_finite!($name);
+    };
+}
+pub(crate) use input_error_enum;
+
 /// `Ok` if every value is finite, else the first that is not, named.
 #[inline]
 pub fn check_values<const N: usize>(fields: [(&'static str, f32); N]) -> Result<(), NotFinite> {

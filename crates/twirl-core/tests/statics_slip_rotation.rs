@@ -10,18 +10,27 @@ use twirl_core::statics::{
     SlipRotationModel, StaticsError, f3_sweep, predict_slip_rotation, rotation_sweep, solve_grasp,
 };
 
-/// The issue's example grasp on a bar 10 cm long: finger 1 slips at the start.
-fn issue_example() -> ([FaceContact; 3], GraspLoad) {
-    let bar = Bar {
-        width: 0.025,
-        length: 0.1,
-    };
-    let grasp = bar.grasp(0.0, 0.0, 0.03, Side::WithFinger1, 0.4);
+/// A grasp of a bar `width` across and `length` long, finger 3 on finger
+/// 1's face (fingers at `x` = [x1, x2, x3], m), and its load.
+fn bar_case(
+    width: f32,
+    length: f32,
+    x: [f32; 3],
+    mu: f32,
+    f1r: f32,
+    f3: [f32; 2],
+) -> ([FaceContact; 3], GraspLoad) {
+    let grasp = Bar { width, length }.grasp(x[0], x[1], x[2], Side::WithFinger1, mu);
     let load = GraspLoad {
-        f1r: 2.0,
-        f3: Vector2::new(0.2, -0.8),
+        f1r,
+        f3: Vector2::from(f3),
     };
     (grasp, load)
+}
+
+/// The issue's example grasp on a bar 10 cm long: finger 1 slips at the start.
+fn issue_example() -> ([FaceContact; 3], GraspLoad) {
+    bar_case(0.025, 0.1, [0.0, 0.0, 0.03], 0.4, 2.0, [0.2, -0.8])
 }
 
 /// What every successful prediction must satisfy.
@@ -207,15 +216,7 @@ fn refuses_grasps_outside_the_model() {
         })
     ));
     // A face 8 mm long runs out after 4 mm of slide; this grasp needs about 7.6.
-    let short = Bar {
-        width: 0.025,
-        length: 0.008,
-    };
-    let grasp_short = short.grasp(0.0, 0.0, 0.003, Side::WithFinger1, 0.4);
-    let pushy = GraspLoad {
-        f1r: 0.5,
-        f3: Vector2::new(0.3, -1.0),
-    };
+    let (grasp_short, pushy) = bar_case(0.025, 0.008, [0.0, 0.0, 0.003], 0.4, 0.5, [0.3, -1.0]);
     let err = predict_slip_rotation(&grasp_short, &pushy).unwrap_err();
     assert!(
         matches!(err, SlipRotationError::FaceExhausted { beta } if beta < 0.0),

@@ -4,55 +4,41 @@ use core::fmt;
 
 use super::jacobian::ContactLocation;
 use crate::finger::KinematicsError;
-use crate::finite::NotFinite;
+use crate::finite::{NotFinite, write_out_of_range};
 
-/// Why an actual contact force (eq 22) or its analysis could not be
-/// computed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ContactError {
-    /// An input is NaN or infinite (`"contact.length"`,
-    /// `"desired_force.y"`...).
-    NotFinite {
-        /// The offending input.
-        field: &'static str,
-        /// Its value.
-        value: f32,
-    },
-    /// An input is outside its range (`"contact.radius"` < 0,
-    /// `"max_condition"` < 1).
-    OutOfRange {
-        /// The offending input.
-        field: &'static str,
-        /// Its value.
-        value: f32,
-    },
-    /// The contact Jacobian J' is singular, or nearly: its condition number
-    /// (largest over smallest singular value; infinite when exactly
-    /// singular) exceeds the analysis' `max_condition`. Near such a contact
-    /// the joint torques fix no finite force; this is the singular point of
-    /// section 4, reported instead of huge numbers.
-    Singular {
-        /// The contact, when the call knew it.
-        contact: Option<ContactLocation>,
-        /// The condition number of J'.
-        condition: f32,
-    },
-    /// Finite inputs gave a result too large for f32.
-    Overflow {
-        /// The quantity that overflowed.
-        field: &'static str,
-    },
-    /// The finger's kinematics failed.
-    Kinematics(KinematicsError),
+crate::finite::input_error_enum! {
+    /// Why an actual contact force (eq 22) or its analysis could not be
+    /// computed.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum ContactError {
+        not_finite: "`\"contact.length\"`, `\"desired_force.y\"`...",
+        out_of_range: "`\"contact.radius\"` < 0, `\"max_condition\"` < 1",
+        /// The contact Jacobian J' is singular, or nearly: its condition number
+        /// (largest over smallest singular value; infinite when exactly
+        /// singular) exceeds the analysis' `max_condition`. Near such a contact
+        /// the joint torques fix no finite force; this is the singular point of
+        /// section 4, reported instead of huge numbers.
+        Singular {
+            /// The contact, when the call knew it.
+            contact: Option<ContactLocation>,
+            /// The condition number of J'.
+            condition: f32,
+        },
+        /// Finite inputs gave a result too large for f32.
+        Overflow {
+            /// The quantity that overflowed.
+            field: &'static str,
+        },
+        /// The finger's kinematics failed.
+        Kinematics(KinematicsError),
+    }
 }
 
 impl fmt::Display for ContactError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Self::NotFinite { field, value } => NotFinite { field, value }.fmt(f),
-            Self::OutOfRange { field, value } => {
-                write!(f, "{field} is out of its range, got {value}")
-            }
+            Self::OutOfRange { field, value } => write_out_of_range(f, field, value),
             Self::Singular {
                 contact: Some(c),
                 condition,
@@ -82,5 +68,3 @@ impl From<KinematicsError> for ContactError {
         Self::Kinematics(e)
     }
 }
-
-crate::finite::from_not_finite!(ContactError);

@@ -2,70 +2,57 @@
 
 use core::fmt;
 
-use crate::finite::NotFinite;
+use crate::finite::{NotFinite, write_out_of_range};
 
-/// Why a [`FingerGeometry`](super::FingerGeometry) (or a layout it is built
-/// from) is unusable.
-///
-/// `field` names the datum as the caller wrote it (`"joints[1].axis.y"`,
-/// `"fingertip_radius"`, ...).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum GeometryError {
-    /// A number is NaN or infinite.
-    NotFinite {
-        /// The offending datum.
-        field: &'static str,
-        /// Its value.
-        value: f32,
-    },
-    /// A length or angle that must be > 0 (or >= 0, see the field's docs)
-    /// is not.
-    OutOfRange {
-        /// The offending datum.
-        field: &'static str,
-        /// Its value.
-        value: f32,
-    },
-    /// A joint axis is not of unit length within
-    /// [`AXIS_UNIT_TOLERANCE`](super::AXIS_UNIT_TOLERANCE).
-    AxisNotUnit {
-        /// 1, 2 or 3.
-        joint: u8,
-        /// The axis' length.
-        norm: f32,
-    },
-    /// The base rotation's matrix is not orthonormal with determinant +1
-    /// within [`AXIS_UNIT_TOLERANCE`](super::AXIS_UNIT_TOLERANCE).
-    BaseRotationNotProper {
-        /// max |R^T R - I| entry, or |det R - 1| if larger.
-        deviation: f32,
-    },
-    /// Joint 3's link (joint 3 to the nominal contact, length l_f) is
-    /// shorter than [`MIN_LINK_LENGTH_M`](super::MIN_LINK_LENGTH_M) or runs
-    /// along joint 3's axis, so neither the distal direction nor the pad is
-    /// defined.
-    DegenerateDistalLink {
-        /// l_f, m.
-        contact_length: f32,
-        /// |axis_3 x distal direction| (1 when perpendicular).
-        sine_to_axis: f32,
-    },
-    /// The fingertip (`distal_length`) ends before the nominal contact.
-    DistalShorterThanContact {
-        /// `distal_length`, m.
-        distal_length: f32,
-        /// l_f = `|joints[2].link|`, m.
-        contact_length: f32,
-    },
+crate::finite::input_error_enum! {
+    /// Why a [`FingerGeometry`](super::FingerGeometry) (or a layout it is
+    /// built from) is unusable.
+    ///
+    /// `field` names the datum as the caller wrote it (`"joints[1].axis.y"`,
+    /// `"fingertip_radius"`, ...).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum GeometryError {
+        not_finite: "`\"joints[1].axis.y\"`...",
+        out_of_range: "a length or angle that must be > 0, or >= 0: see the field's docs",
+        /// A joint axis is not of unit length within
+        /// [`AXIS_UNIT_TOLERANCE`](super::AXIS_UNIT_TOLERANCE).
+        AxisNotUnit {
+            /// 1, 2 or 3.
+            joint: u8,
+            /// The axis' length.
+            norm: f32,
+        },
+        /// The base rotation's matrix is not orthonormal with determinant +1
+        /// within [`AXIS_UNIT_TOLERANCE`](super::AXIS_UNIT_TOLERANCE).
+        BaseRotationNotProper {
+            /// max |R^T R - I| entry, or |det R - 1| if larger.
+            deviation: f32,
+        },
+        /// Joint 3's link (joint 3 to the nominal contact, length l_f) is
+        /// shorter than [`MIN_LINK_LENGTH_M`](super::MIN_LINK_LENGTH_M) or runs
+        /// along joint 3's axis, so neither the distal direction nor the pad is
+        /// defined.
+        DegenerateDistalLink {
+            /// l_f, m.
+            contact_length: f32,
+            /// |axis_3 x distal direction| (1 when perpendicular).
+            sine_to_axis: f32,
+        },
+        /// The fingertip (`distal_length`) ends before the nominal contact.
+        DistalShorterThanContact {
+            /// `distal_length`, m.
+            distal_length: f32,
+            /// l_f = `|joints[2].link|`, m.
+            contact_length: f32,
+        },
+    }
 }
 
 impl fmt::Display for GeometryError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Self::NotFinite { field, value } => NotFinite { field, value }.fmt(f),
-            Self::OutOfRange { field, value } => {
-                write!(f, "{field} is out of its range, got {value}")
-            }
+            Self::OutOfRange { field, value } => write_out_of_range(f, field, value),
             Self::AxisNotUnit { joint, norm } => write!(
                 f,
                 "joints[{}].axis must be a unit vector, its length is {norm}",
@@ -253,4 +240,4 @@ impl From<GeometryError> for InverseKinematicsError {
     }
 }
 
-crate::finite::from_not_finite!(GeometryError, KinematicsError, InverseKinematicsError);
+crate::finite::from_not_finite!(KinematicsError, InverseKinematicsError);
