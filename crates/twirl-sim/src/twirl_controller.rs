@@ -12,7 +12,7 @@
 //! square).
 
 use nalgebra::{Rotation3, Vector3};
-use twirl_servo::force_servo::{DistalHold, ForceServo, HandInput, ServoConfig};
+use twirl_servo::force_servo::{DistalHold, ForceServo, HandInput, HandOutput, ServoConfig};
 use twirl_servo::gait::{Gait, GaitConfig, GaitStatus, Senses, StaticsLabels};
 
 use crate::config::HandLayoutKind;
@@ -51,6 +51,7 @@ pub struct TwirlController {
     start_distal: [Vector3<f32>; 3],
     start_polar: [f32; 3],
     status: GaitStatus,
+    pub(crate) last_output: Option<HandOutput>,
 }
 
 fn polar(v: &Vector3<f32>) -> f32 {
@@ -85,6 +86,7 @@ impl TwirlController {
             start_distal,
             start_polar,
             status,
+            last_output: None,
         })
     }
 
@@ -126,6 +128,7 @@ impl HandController for TwirlController {
             .servo
             .forces(&pose, None, &setpoints)
             .map_err(|e| format!("{e:?}"))?;
+        self.last_output = Some(out);
         Ok(out.torques().map(Into::into))
     }
 
