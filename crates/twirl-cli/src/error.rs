@@ -10,6 +10,9 @@ pub enum CliError {
     BadInput(String),
     /// Something failed while running (e.g. writing stdout): exit code 1.
     Failed(String),
+    /// Ctrl-C stopped a run that still finished its outputs: exit code 130, as a shell
+    /// reports SIGINT.
+    Interrupted(String),
 }
 
 impl CliError {
@@ -18,6 +21,7 @@ impl CliError {
         match self {
             Self::BadInput(_) => ExitCode::from(2),
             Self::Failed(_) => ExitCode::from(1),
+            Self::Interrupted(_) => ExitCode::from(130),
         }
     }
 }
@@ -25,7 +29,7 @@ impl CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         // One line whatever the source said.
-        let (Self::BadInput(m) | Self::Failed(m)) = self;
+        let (Self::BadInput(m) | Self::Failed(m) | Self::Interrupted(m)) = self;
         f.write_str(&m.replace(['\n', '\r'], " "))
     }
 }

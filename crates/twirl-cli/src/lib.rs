@@ -1,6 +1,7 @@
 //! The pieces of the `twirl` command line, as a library so integration tests and other
-//! tools can use them: the run log ([`log`]), the animated cross-section ([`animate`]) and
-//! all-or-nothing output files ([`output`]).
+//! tools can use them: the simulator run behind `twirl sim` ([`run`]), its log ([`log`]),
+//! the animated cross-section ([`animate`]) and all-or-nothing output files ([`output`]).
 pub mod animate;
 pub mod log;
 pub mod output;
+pub mod run;

@@ -22,6 +22,12 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Twirl the bar in the simulator: the hand re-orients it by finger forces alone
+    /// (the paper's gait), writing an MCAP log for Foxglove and a summary.
+    Sim(Box<commands::sim::SimArgs>),
+    /// Print the default `twirl sim` configuration as TOML, every field documented
+    /// (edit it and pass it back with `twirl sim --config FILE`).
+    Config(commands::config::ConfigArgs),
     /// Evaluate one planar three-finger grasp (section 2, eqs 1-12): each
     /// finger's force, force angle, friction angle and whether it sticks;
     /// or draw the paper's Figure 2-2 or 2-3 (--figure).
@@ -38,6 +44,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Sim(args) => commands::sim::run(&args),
+        Command::Config(args) => commands::config::run(&args),
         Command::Statics(args) => commands::statics::run(&args),
         Command::Info(args) => commands::info::run(&args),
         Command::Errors(args) => commands::errors::run(&args),

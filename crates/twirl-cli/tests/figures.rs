@@ -4,24 +4,15 @@
 //! equilibrium equations (Figures 2-2, 2-3) and from tau = J^T F written out
 //! joint by joint for the thumb (Figures 4-2, 4-3).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod support;
 
-fn twirl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_twirl"))
-        .args(args)
-        .output()
-        .expect("run twirl")
-}
+use std::path::{Path, PathBuf};
+
+use support::{refused, twirl};
 
 /// A fresh, empty scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("figures-cli")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    support::scratch("figures-cli", name)
 }
 
 /// Runs twirl with `--out-dir dir` appended, asserting success; returns stdout.
@@ -518,20 +509,6 @@ fn figure_4_3_at_the_nominal_length_the_force_is_f_d() {
             "friction cone",
         ],
     );
-}
-
-/// Runs twirl and expects exit code 2 with one stderr line containing `says`.
-fn refused(args: &[&str], says: &[&str]) {
-    let out = twirl(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {out:?}");
-    assert!(out.stdout.is_empty(), "{args:?}");
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr:?}");
-    assert!(stderr.starts_with("error: "), "{stderr}");
-    assert!(!stderr.contains("panicked"));
-    for s in says {
-        assert!(stderr.contains(s), "{args:?}: {stderr:?} lacks {s:?}");
-    }
 }
 
 #[test]

@@ -1,34 +1,20 @@
 //! `twirl info` end to end: a log, and files that are not logs.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod support;
 
+use std::path::{Path, PathBuf};
+
+use support::twirl;
 use twirl_cli::log::{LogWriter, synthetic};
 
-fn twirl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_twirl"))
-        .args(args)
-        .output()
-        .expect("run twirl")
-}
-
+/// `name` in this suite's scratch directory, not there yet.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("info-cli");
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    let _ = std::fs::remove_file(&path);
-    path
+    support::scratch("info-cli", name).join(name)
 }
 
-/// Runs `twirl info` on `path`, asserting exit code 2 and one stderr line; returns it.
+/// Runs `twirl info` on `path`, asserting it is refused; returns the error line.
 fn refused(path: &Path) -> String {
-    let out = twirl(&["info", path.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    assert!(out.stdout.is_empty());
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
-    assert!(!stderr.contains("panicked"));
-    stderr
+    support::refused(&["info", path.to_str().unwrap()], &[])
 }
 
 #[test]

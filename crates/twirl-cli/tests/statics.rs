@@ -1,19 +1,15 @@
 //! `twirl statics` end to end: the example, its JSON, and bad files.
 
+mod support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use support::twirl;
 
 const EXAMPLE: &str = include_str!("../../../examples/grasp.toml");
 
 fn example_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/grasp.toml")
-}
-
-fn twirl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_twirl"))
-        .args(args)
-        .output()
-        .expect("run twirl")
 }
 
 /// Writes `text` to a file named `name` in the test's scratch directory.
@@ -30,13 +26,8 @@ fn grasp_file(name: &str, text: &str) -> PathBuf {
 fn bad_file(name: &str, text: &str) -> (String, String) {
     let path = grasp_file(name, text);
     let path = path.to_str().unwrap().to_string();
-    let out = twirl(&["statics", "--grasp", &path]);
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    assert!(out.stdout.is_empty());
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
-    assert!(!stderr.contains("panicked"));
-    (path, stderr.trim_end().to_string())
+    let stderr = support::refused(&["statics", "--grasp", &path], &[]);
+    (path, stderr)
 }
 
 /// The example with the `n`-th (0-based) occurrence of `from` replaced.

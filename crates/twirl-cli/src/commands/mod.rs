@@ -1,5 +1,7 @@
 //! One module per subcommand.
 
+pub mod config;
 pub mod errors;
 pub mod info;
+pub mod sim;
 pub mod statics;

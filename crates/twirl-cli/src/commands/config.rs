@@ -1,0 +1,33 @@
+//! `twirl config`: the default configuration of `twirl sim` as TOML, every field
+//! documented; `twirl sim --config FILE` reads it back.
+
+use std::io::Write;
+
+use clap::Args;
+use twirl_cli::run::config::{RunConfig, documented_toml};
+use twirl_sim::SimConfig;
+
+use super::sim::ModeArg;
+use crate::error::CliError;
+
+/// Arguments of `twirl config`.
+#[derive(Debug, Args)]
+pub struct ConfigArgs {
+    /// Print the defaults of this mode (3d uses the Stanford/JPL finger layout).
+    #[arg(long, value_enum, default_value = "planar")]
+    pub mode: ModeArg,
+}
+
+/// Prints the documented defaults on stdout.
+pub fn run(args: &ConfigArgs) -> Result<(), CliError> {
+    let config = RunConfig {
+        sim: SimConfig::for_mode(args.mode.into()),
+        ..RunConfig::default()
+    };
+    let text = documented_toml(&config).map_err(|e| CliError::Failed(e.to_string()))?;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(|e| CliError::Failed(format!("writing stdout: {e}")))
+}

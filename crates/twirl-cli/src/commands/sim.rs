@@ -1,0 +1,437 @@
+//! `twirl sim`: twirl the bar in the simulator, write the MCAP log (and an animated SVG),
+//! show progress, end with a summary.
+//!
+//! The configuration is built in layers: the defaults (those of `--mode` when given), then
+//! the `--config` file, then each flag given. Every flag value is checked before anything
+//! is simulated, as is the whole configuration; the outputs are opened before the first
+//! step too, so a bad path fails at once and an existing file is never replaced without
+//! `--force`.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use twirl_cli::animate::{AnimateOptions, write_svg};
+use twirl_cli::log::{Decimator, LogFrame, LogWriter, interrupt_flag};
+use twirl_cli::output::OutputFile;
+use twirl_cli::run::config::RunConfig;
+use twirl_cli::run::summary::RunSummary;
+use twirl_cli::run::{Run, RunError, paper_rates_hz};
+use twirl_sim::{BarShape, Mode, SimConfig};
+
+use crate::error::CliError;
+use crate::figures::check;
+
+/// `--mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModeArg {
+    /// The bar held to the twirling plane: it slides in x-y and turns about z only.
+    Planar,
+    /// The bar free in space (yaw out of the plane can happen), Stanford/JPL fingers.
+    #[value(name = "3d")]
+    ThreeD,
+}
+
+impl From<ModeArg> for Mode {
+    fn from(m: ModeArg) -> Self {
+        match m {
+            ModeArg::Planar => Mode::Planar,
+            ModeArg::ThreeD => Mode::ThreeD,
+        }
+    }
+}
+
+/// `--shape`: the bar's cross-section, each 4 cm across the pinched faces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ShapeArg {
+    /// Regular hexagon, 40 mm across flats (60 degrees a regrasp).
+    Hex,
+    /// Rectangle 60 mm x 40 mm.
+    Rect,
+    /// Equilateral triangle of 40 mm inscribed diameter (69.3 mm sides): no parallel
+    /// faces to pinch.
+    Tri,
+}
+
+impl ShapeArg {
+    fn shape(self) -> BarShape {
+        match self {
+            Self::Hex => BarShape::Hexagon {
+                across_flats_m: 0.04,
+            },
+            Self::Rect => BarShape::Rectangle {
+                width_m: 0.06,
+                height_m: 0.04,
+            },
+            Self::Tri => BarShape::Triangle {
+                side_m: 0.04 * 3f32.sqrt(),
+            },
+        }
+    }
+}
+
+/// `--preset`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Preset {
+    /// The paper's hand: force servo at 33 Hz, tendon servo at 100 Hz.
+    Paper,
+}
+
+/// Arguments of `twirl sim`. Defaults are those of `twirl config`, or of the --config file.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SimArgs {
+    /// planar: the bar is held to the twirling plane (it slides in x-y and turns about z
+    /// only), three in-plane links per finger. 3d: the bar is free in space, so it can yaw
+    /// out of the plane; Stanford/JPL fingers [default: planar]
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
+    /// The bar's cross-section [default: hex]
+    #[arg(long, value_enum)]
+    pub shape: Option<ShapeArg>,
+    /// Coulomb friction coefficient at the fingertips: one value for all three fingers, or
+    /// three, thumb first (--mu 0.4,0.5,0.6) [default: 0.5]
+    #[arg(long, value_name = "MU", value_delimiter = ',', num_args = 1..=3)]
+    pub mu: Vec<f32>,
+    /// r_f, the radius of the cylindrical fingertips, m [default: 0.005]
+    #[arg(long, value_name = "M")]
+    pub finger_radius: Option<f32>,
+    /// Stop after N completed regrasps (60 degrees each on a hexagon; 12 is two
+    /// revolutions) [default: 12]
+    #[arg(long, value_name = "N")]
+    pub regrasps: Option<u32>,
+    /// Stop after this much simulated time, s [default: 30]
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Seed of the random fingertip placement error (sim.hand.placement_noise_m; none by
+    /// default, so the seed matters only with it) [default: 0]
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Force servo and gait rate, Hz (the physics runs at 1 / sim.physics.dt_s)
+    /// [default: 1000]
+    #[arg(long, value_name = "HZ")]
+    pub servo_rate: Option<f64>,
+    /// Tendon tension servo rate, Hz (with --tendons) [default: 1000]
+    #[arg(long, value_name = "HZ")]
+    pub tendon_rate: Option<f64>,
+    /// Servo rates of a known hand; --servo-rate and --tendon-rate override it
+    #[arg(long, value_enum)]
+    pub preset: Option<Preset>,
+    /// Drive the joints through the tendon model (tension dynamics, motor stiction)
+    #[arg(long)]
+    pub tendons: bool,
+    /// Read the configuration from this TOML file (`twirl config` prints the defaults,
+    /// every field documented); flags given override it
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Where to write the MCAP log (open it in Foxglove; `twirl info` summarises it)
+    #[arg(long, value_name = "PATH", default_value = "twirl.mcap")]
+    pub out: PathBuf,
+    /// Overwrite --out and --animate if they exist
+    #[arg(long)]
+    pub force: bool,
+    /// Print the run's summary as one JSON object on stdout (no progress bar, no table)
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the cross-section as an animated SVG that any browser plays
+    #[arg(long, value_name = "FILE.svg")]
+    pub animate: Option<PathBuf>,
+    /// Frames per simulated second kept in the log, Hz [default: 50]
+    #[arg(long, value_name = "HZ")]
+    pub log_rate: Option<f64>,
+}
+
+/// Frames per simulated second in the animation (a minute stays near a megabyte).
+const ANIMATE_RATE_HZ: f64 = 25.0;
+
+/// Physics steps between progress-bar updates.
+const PROGRESS_EVERY: u64 = 200;
+
+fn positive(flag: &str, value: f64) -> Result<f64, CliError> {
+    check(
+        flag,
+        value,
+        value.is_finite() && value > 0.0,
+        "must be finite and > 0",
+    )?;
+    Ok(value)
+}
+
+/// The configuration of the run: defaults, then the file, then the flags.
+pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
+    let mut config = match &args.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| CliError::BadInput(format!("cannot read {}: {e}", path.display())))?;
+            RunConfig::from_toml(&text, &path.display().to_string())
+                .map_err(|e| CliError::BadInput(e.to_string()))?
+        }
+        None => RunConfig::default(),
+    };
+    if let Some(mode) = args.mode {
+        let mode = Mode::from(mode);
+        config.sim.mode = mode;
+        config.sim.hand.layout = SimConfig::for_mode(mode).hand.layout;
+    }
+    if let Some(shape) = args.shape {
+        config.sim.bar.shape = shape.shape();
+    }
+    match args.mu.as_slice() {
+        [] => {}
+        [mu] => {
+            check(
+                "--mu",
+                mu,
+                mu.is_finite() && *mu >= 0.0,
+                "must be finite and >= 0",
+            )?;
+            config.sim.hand.friction = [*mu; 3];
+        }
+        [a, b, c] => {
+            for mu in [a, b, c] {
+                check(
+                    "--mu",
+                    mu,
+                    mu.is_finite() && *mu >= 0.0,
+                    "must be finite and >= 0",
+                )?;
+            }
+            config.sim.hand.friction = [*a, *b, *c];
+        }
+        more => {
+            let given: Vec<String> = more.iter().map(f32::to_string).collect();
+            return Err(CliError::BadInput(format!(
+                "--mu = {}: give one value, or three (thumb first)",
+                given.join(",")
+            )));
+        }
+    }
+    if let Some(r) = args.finger_radius {
+        check(
+            "--finger-radius",
+            r,
+            r.is_finite() && r > 0.0,
+            "must be finite and > 0 (m)",
+        )?;
+        config.sim.hand.fingertip_radius_m = r;
+    }
+    if let Some(n) = args.regrasps {
+        check("--regrasps", n, n >= 1, "must be >= 1")?;
+        config.run.regrasps = n;
+    }
+    if let Some(d) = args.duration {
+        config.run.duration_s = positive("--duration", d)?;
+    }
+    if let Some(seed) = args.seed {
+        config.sim.seed = seed;
+    }
+    if let Some(Preset::Paper) = args.preset {
+        let (servo, tendon) = paper_rates_hz();
+        config.run.servo_rate_hz = servo;
+        config.run.tendon_rate_hz = tendon;
+    }
+    if let Some(hz) = args.servo_rate {
+        config.run.servo_rate_hz = positive("--servo-rate", hz)?;
+        let physics = 1.0 / f64::from(config.sim.physics.dt_s);
+        check(
+            "--servo-rate",
+            hz,
+            hz <= physics * (1.0 + 1e-6),
+            &format!("must not exceed the physics rate, {physics} Hz"),
+        )?;
+    }
+    if let Some(hz) = args.tendon_rate {
+        config.run.tendon_rate_hz = positive("--tendon-rate", hz)?;
+    }
+    if let Some(hz) = args.log_rate {
+        config.run.log_rate_hz = positive("--log-rate", hz)?;
+    }
+    if args.tendons {
+        config.run.tendons = true;
+    }
+    let source = args
+        .config
+        .as_ref()
+        .map_or_else(|| "configuration".to_owned(), |p| p.display().to_string());
+    config
+        .validate()
+        .map_err(|e| CliError::BadInput(format!("{source}: {e}")))?;
+    Ok(config)
+}
+
+fn start_error(args: &SimArgs, e: RunError) -> CliError {
+    match e {
+        RunError::Unavailable(_) if args.tendons => CliError::BadInput(
+            "--tendons: the tendon model is not available in the simulator yet".into(),
+        ),
+        e => {
+            let source = args
+                .config
+                .as_ref()
+                .map_or_else(|| "configuration".to_owned(), |p| p.display().to_string());
+            CliError::BadInput(format!("{source}: {e}"))
+        }
+    }
+}
+
+fn progress_bar(args: &SimArgs, target: usize) -> ProgressBar {
+    if args.json || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(target as u64);
+    let style =
+        ProgressStyle::with_template("{spinner} regrasps {pos}/{len} [{bar:24}] {msg} ({elapsed})")
+            .map(|s| s.progress_chars("=> "))
+            .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar.enable_steady_tick(Duration::from_millis(200));
+    bar
+}
+
+/// The kept frames of a run: every frame at the log rate goes to the log, every frame at
+/// the animation rate to the animation; the last state always goes to both.
+struct Recorder {
+    log: LogWriter,
+    log_every: Decimator,
+    animation: Option<(PathBuf, Decimator, Vec<LogFrame>)>,
+    last_logged_ns: Option<u64>,
+}
+
+impl Recorder {
+    fn record(&mut self, run: &Run, last: bool) -> Result<(), CliError> {
+        let t = run.time_ns();
+        let to_log = if last {
+            self.last_logged_ns != Some(t)
+        } else {
+            self.log_every.keep(t)
+        };
+        let to_animation = match &mut self.animation {
+            Some((_, every, frames)) => {
+                if last {
+                    frames.last().is_none_or(|f| f.time_ns != t)
+                } else {
+                    every.keep(t)
+                }
+            }
+            None => false,
+        };
+        if !(to_log || to_animation) {
+            return Ok(());
+        }
+        let frame = run.frame();
+        if to_log {
+            self.log
+                .write_frame(&frame)
+                .map_err(|e| CliError::Failed(e.to_string()))?;
+            self.last_logged_ns = Some(t);
+        }
+        if to_animation && let Some((_, _, frames)) = &mut self.animation {
+            frames.push(frame);
+        }
+        Ok(())
+    }
+}
+
+/// Refuses an animation path that exists (without --force) or cannot be written, before
+/// the run starts.
+fn check_writable(path: &Path, force: bool) -> Result<(), CliError> {
+    OutputFile::create(path, force)
+        .map(drop)
+        .map_err(|e| CliError::BadInput(format!("--animate: {e}")))
+}
+
+/// Runs the simulation.
+pub fn run(args: &SimArgs) -> Result<(), CliError> {
+    let config = configuration(args)?;
+    let mut sim = Run::new(&config).map_err(|e| start_error(args, e))?;
+    if let Some(path) = &args.animate {
+        if path == &args.out {
+            return Err(CliError::BadInput(format!(
+                "--animate = {}: the same file as --out",
+                path.display()
+            )));
+        }
+        check_writable(path, args.force)?;
+    }
+    let log = LogWriter::create(&args.out, &config, args.force)
+        .map_err(|e| CliError::BadInput(format!("--out: {e}")))?;
+    let stop = interrupt_flag().map_err(|e| CliError::Failed(e.to_string()))?;
+    let mut recorder = Recorder {
+        log,
+        log_every: Decimator::from_rate_hz(config.run.log_rate_hz),
+        animation: args
+            .animate
+            .clone()
+            .map(|p| (p, Decimator::from_rate_hz(ANIMATE_RATE_HZ), Vec::new())),
+        last_logged_ns: None,
+    };
+    let bar = progress_bar(args, sim.target_regrasps());
+    let started = Instant::now();
+    let mut steps = 0_u64;
+    let mut interrupted = false;
+    loop {
+        recorder.record(&sim, false)?;
+        if sim.stop().is_some() {
+            break;
+        }
+        if stop.load(Ordering::Relaxed) {
+            interrupted = true;
+            break;
+        }
+        sim.step();
+        steps += 1;
+        if steps.is_multiple_of(PROGRESS_EVERY) {
+            let wall = started.elapsed().as_secs_f64();
+            bar.set_position(sim.regrasps() as u64);
+            bar.set_message(format!(
+                "rotation {:.1} deg, {:.2} s simulated, {:.2}x real time",
+                sim.rotation_deg(),
+                sim.time_s(),
+                if wall > 0.0 { sim.time_s() / wall } else { 0.0 }
+            ));
+        }
+    }
+    recorder.record(&sim, true)?;
+    bar.finish_and_clear();
+    let summary = sim.summary(started.elapsed().as_secs_f64(), interrupted);
+    let Recorder { log, animation, .. } = recorder;
+    let stats = log
+        .finish(&summary)
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    if let Some((path, _, frames)) = animation {
+        write_svg(&path, &frames, &AnimateOptions::default(), args.force)
+            .map_err(|e| CliError::Failed(format!("--animate: {e}")))?;
+    }
+    report(args, &summary, stats.frames)?;
+    if interrupted {
+        return Err(CliError::Interrupted(format!(
+            "interrupted by Ctrl-C at {:.2} s simulated; {} holds the run so far",
+            summary.sim_seconds,
+            args.out.display()
+        )));
+    }
+    Ok(())
+}
+
+fn report(args: &SimArgs, summary: &RunSummary, frames: u64) -> Result<(), CliError> {
+    let text = if args.json {
+        serde_json::to_string(summary).map_err(|e| CliError::Failed(e.to_string()))?
+    } else {
+        let mut text = summary.to_string();
+        text.push_str(&format!(
+            "\nlog          {} ({frames} frames)",
+            args.out.display()
+        ));
+        if let Some(path) = &args.animate {
+            text.push_str(&format!("\nanimation    {}", path.display()));
+        }
+        text
+    };
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{text}")
+        .and_then(|()| stdout.flush())
+        .map_err(|e| CliError::Failed(format!("writing stdout: {e}")))
+}

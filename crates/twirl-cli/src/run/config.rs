@@ -1,0 +1,493 @@
+//! [`RunConfig`]: everything `twirl sim` runs from, as one TOML file.
+//!
+//! Three tables: `[run]` (how long, how fast the controller ticks, how often the log
+//! samples), `[failure]` (the thresholds that end a run, twirl-sim's
+//! [`FailureLimits`]) and `[sim]` (the scene, twirl-sim's [`SimConfig`]). Any subset of
+//! fields may be given; the rest take their defaults, and an unknown field is an error.
+//! `twirl config` prints [`documented_default_toml`]; read back by `--config` it gives the
+//! same run as no file at all.
+//!
+//! ```
+//! use twirl_cli::run::config::{RunConfig, documented_default_toml};
+//! let text = documented_default_toml()?;
+//! assert_eq!(RunConfig::from_toml(&text, "twirl.toml")?, RunConfig::default());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+use twirl_sim::{FailureLimits, SimConfig};
+
+/// How a run is driven and recorded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunSettings {
+    /// Stop after this many completed regrasps (at least 1).
+    pub regrasps: u32,
+    /// Stop after this much simulated time, s.
+    pub duration_s: f64,
+    /// Force servo and gait rate, Hz (the controller's tick).
+    pub servo_rate_hz: f64,
+    /// Tendon tension servo rate, Hz (used when tendons are simulated).
+    pub tendon_rate_hz: f64,
+    /// Whether the fingers are driven through the tendon model.
+    pub tendons: bool,
+    /// Frames a second of simulated time kept in the log and the animation, Hz.
+    pub log_rate_hz: f64,
+}
+
+impl Default for RunSettings {
+    fn default() -> Self {
+        Self {
+            // The simulator's planar target: two revolutions of a hexagon.
+            regrasps: 12,
+            // About 1.3 s a regrasp (FACTS.md, third spike): twice that, as a cap.
+            duration_s: 30.0,
+            servo_rate_hz: 1000.0,
+            tendon_rate_hz: 1000.0,
+            tendons: false,
+            // Smooth in Foxglove and in the SVG; a 30 s run stays a few megabytes.
+            log_rate_hz: 50.0,
+        }
+    }
+}
+
+/// The whole configuration of a `twirl sim` run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunConfig {
+    /// How the run is driven and recorded.
+    pub run: RunSettings,
+    /// What ends a run as a failure.
+    pub failure: FailureLimits,
+    /// The scene: bar, hand, physics.
+    pub sim: SimConfig,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        Self {
+            run: RunSettings::default(),
+            failure: FailureLimits {
+                // twirl-sim leaves the jam check off; a command-line run should end when the
+                // bar stops turning, as the simulator's own twirl tests do.
+                jam_time_s: 3.0,
+                ..FailureLimits::default()
+            },
+            sim: SimConfig::default(),
+        }
+    }
+}
+
+/// A configuration that cannot be used: the file, the field, the value and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfigError {
+    /// Where the configuration came from (a file name, or `command line`).
+    pub source: String,
+    /// What was wrong, naming the field and its value.
+    pub message: String,
+}
+
+impl fmt::Display for RunConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.source, self.message)
+    }
+}
+
+impl std::error::Error for RunConfigError {}
+
+impl RunConfig {
+    /// Reads a configuration from TOML text; `source` names it in errors.
+    pub fn from_toml(text: &str, source: &str) -> Result<Self, RunConfigError> {
+        let config: Self = toml::from_str(text).map_err(|e| RunConfigError {
+            source: source.to_owned(),
+            message: toml_message(&e, text),
+        })?;
+        config.validate().map_err(|message| RunConfigError {
+            source: source.to_owned(),
+            message,
+        })?;
+        Ok(config)
+    }
+
+    /// Checks the `[run]` and `[sim]` fields that can be checked before building the
+    /// scene: `field = value: reason` on failure.
+    pub fn validate(&self) -> Result<(), String> {
+        let r = &self.run;
+        if r.regrasps == 0 {
+            return Err("run.regrasps = 0: must be >= 1".into());
+        }
+        for (field, value) in [
+            ("run.duration_s", r.duration_s),
+            ("run.servo_rate_hz", r.servo_rate_hz),
+            ("run.tendon_rate_hz", r.tendon_rate_hz),
+            ("run.log_rate_hz", r.log_rate_hz),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(format!("{field} = {value}: must be finite and > 0"));
+            }
+        }
+        let dt = f64::from(self.sim.physics.dt_s);
+        // dt is an f32: 1e-3 s is 999.99995 Hz, so allow rounding.
+        if r.servo_rate_hz * dt > 1.0 + 1e-6 {
+            return Err(format!(
+                "run.servo_rate_hz = {}: must not exceed the physics rate 1 / sim.physics.dt_s \
+                 = {:.3} Hz",
+                r.servo_rate_hz,
+                1.0 / dt
+            ));
+        }
+        self.sim
+            .validate_fields()
+            .map(|_| ())
+            .map_err(|e| format!("sim.{e}"))
+    }
+}
+
+/// One line from a TOML error: the field path and line where the parser knows them.
+fn toml_message(e: &toml::de::Error, text: &str) -> String {
+    let what = e.message().replace(['\n', '\r'], " ");
+    match e.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            let found = text
+                .get(span.clone())
+                .map(|s| s.lines().next().unwrap_or("").trim().to_owned())
+                .filter(|s| !s.is_empty() && s.len() < 60);
+            match found {
+                Some(found) => format!("line {line}: {what} (at `{found}`)"),
+                None => format!("line {line}: {what}"),
+            }
+        }
+        None => what,
+    }
+}
+
+/// What each field of the TOML means, by its dotted path; tables document themselves on
+/// their header line. Checked by a test against every key of the default configuration.
+const FIELD_DOCS: &[(&str, &str)] = &[
+    ("run", "How the run is driven and recorded."),
+    (
+        "run.regrasps",
+        "Stop after this many completed regrasps (>= 1; 12 is two revolutions of a hexagon).",
+    ),
+    ("run.duration_s", "Stop after this much simulated time, s."),
+    (
+        "run.servo_rate_hz",
+        "Force servo and gait tick rate, Hz (the paper's hand ran it at 33 Hz).",
+    ),
+    (
+        "run.tendon_rate_hz",
+        "Tendon tension servo rate, Hz, when tendons are on (the paper's: 100 Hz).",
+    ),
+    (
+        "run.tendons",
+        "Drive the joints through the tendon model (tension dynamics, motor stiction).",
+    ),
+    (
+        "run.log_rate_hz",
+        "Frames per simulated second kept in the MCAP log and the SVG animation, Hz.",
+    ),
+    (
+        "failure",
+        "What ends a run as a failure (from ground truth).",
+    ),
+    (
+        "failure.drop_grace_s",
+        "dropped: how long fewer than two fingers may touch the bar, s.",
+    ),
+    (
+        "failure.drop_distance_m",
+        "dropped: distance of the bar's centre from its start, m.",
+    ),
+    (
+        "failure.yaw_deg",
+        "yaw: tilt of the bar's long axis off the twirl axis, degrees (3D).",
+    ),
+    (
+        "failure.collision_force_n",
+        "collision: force of the bar on a finger's links 1 or 2, N.",
+    ),
+    (
+        "failure.jam_time_s",
+        "jammed: time without rotation progress, s (0: never).",
+    ),
+    (
+        "failure.jam_progress_deg",
+        "jammed: rotation that counts as progress within jam_time_s, degrees.",
+    ),
+    (
+        "failure.diverged_speed_m_s",
+        "diverged: bar speed, m/s (non-finite state always counts).",
+    ),
+    (
+        "sim",
+        "The scene. The same [sim] and seed give the same run, bit for bit.",
+    ),
+    (
+        "sim.mode",
+        "\"planar\" (the bar held to the twirling plane) or \"3d\" (free: yaw can happen).",
+    ),
+    (
+        "sim.seed",
+        "Seed of the only randomness, hand.placement_noise_m.",
+    ),
+    ("sim.bar", "The bar: a prism along world z."),
+    ("sim.bar.length_m", "Length along the twirl axis, m."),
+    (
+        "sim.bar.mass_kg",
+        "Mass, kg (light: the paper's analysis is quasi-static).",
+    ),
+    (
+        "sim.bar.shape",
+        "Cross-section: kind = \"hexagon\" (across_flats_m), \"rectangle\" (width_m, \
+         height_m), \"triangle\" (side_m) or \"polygon\" (vertices_m = [[x, y], ...], convex).",
+    ),
+    (
+        "sim.bar.shape.kind",
+        "hexagon, rectangle, triangle or polygon.",
+    ),
+    (
+        "sim.bar.shape.across_flats_m",
+        "Hexagon: distance between parallel faces, m.",
+    ),
+    ("sim.bar.shape.width_m", "Rectangle: extent along x, m."),
+    (
+        "sim.bar.shape.height_m",
+        "Rectangle: extent along y, across the pinched faces, m.",
+    ),
+    ("sim.bar.shape.side_m", "Triangle: side length, m."),
+    (
+        "sim.bar.shape.vertices_m",
+        "Polygon: vertices [x, y] in the bar's frame, m, convex, either winding.",
+    ),
+    (
+        "sim.hand",
+        "The hand: three fingers, the thumb (finger 0) opposing fingers 1 and 2. Optional: \
+         contacts = [{ face = 3, along_m = 0.0, z_m = 0.0 }, ...] (three) sets each first \
+         contact; by default the nominal pinch.",
+    ),
+    (
+        "sim.hand.layout",
+        "\"planar\" (three in-plane links, a stand-in that can sweep round the bar) or \
+         \"stanford_jpl\" (the Stanford/JPL finger).",
+    ),
+    (
+        "sim.hand.friction",
+        "Coulomb friction coefficient mu at each finger's contact, thumb first.",
+    ),
+    (
+        "sim.hand.fingertip_radius_m",
+        "r_f, the fingertip cylinder's radius, m.",
+    ),
+    (
+        "sim.hand.fingertip_line_length_m",
+        "Length of the planar layout's fingertip cylinder along the bar (its line contact), m.",
+    ),
+    (
+        "sim.hand.finger_spacing_m",
+        "Centre distance of the two fingers sharing a face in the first grasp, m.",
+    ),
+    (
+        "sim.hand.elbow",
+        "Initial elbow bend: \"auto\" (the layout's choice), \"flexed\" or \"extended\".",
+    ),
+    (
+        "sim.hand.contacts",
+        "The first contacts: face index, offset along the face (m), height along the bar (m).",
+    ),
+    (
+        "sim.hand.placement_offset_m",
+        "Placement error of each fingertip, added to its first contact, world [x, y, z], m.",
+    ),
+    (
+        "sim.hand.placement_noise_m",
+        "Standard deviation of a seeded random placement error along each face, m (0: none).",
+    ),
+    (
+        "sim.hand.link_collisions",
+        "Whether links 1 and 2 collide with the bar (touching them is the collision failure).",
+    ),
+    (
+        "sim.hand.link_mass_kg",
+        "Mass of links 1, 2, 3 of every finger, kg.",
+    ),
+    (
+        "sim.hand.joint_damping_nms",
+        "Viscous damping of every joint, N m s/rad.",
+    ),
+    (
+        "sim.hand.joint_armature_kgm2",
+        "Reflected motor inertia added to every joint, kg m^2.",
+    ),
+    ("sim.physics", "The physics engine (rapier3d)."),
+    ("sim.physics.dt_s", "Physics step, s (<= 0.01)."),
+    (
+        "sim.physics.gravity_m_s2",
+        "Gravity [x, y, z], m/s^2 (off: the paper assumes finger forces dominate).",
+    ),
+    (
+        "sim.physics.contact_frequency_hz",
+        "Natural frequency of the contact constraint (its stiffness), Hz.",
+    ),
+    (
+        "sim.physics.contact_damping_ratio",
+        "Damping ratio of the contact constraint.",
+    ),
+    (
+        "sim.physics.solver_iterations",
+        "Solver iterations per physics step (>= 1).",
+    ),
+    (
+        "sim.physics.length_unit_m",
+        "rapier's length scale, m: its tolerances scale with it.",
+    ),
+];
+
+fn doc_of(path: &str) -> Option<&'static str> {
+    FIELD_DOCS.iter().find(|(p, _)| *p == path).map(|(_, d)| *d)
+}
+
+/// Why the default configuration could not be printed (a field without documentation, or
+/// a value TOML cannot hold): a bug, reported rather than panicking.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DocumentError(pub String);
+
+impl fmt::Display for DocumentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for DocumentError {}
+
+/// `config` as TOML with a comment above every table and field saying what it means.
+pub fn documented_toml(config: &RunConfig) -> Result<String, DocumentError> {
+    let plain = toml::to_string(config).map_err(|e| DocumentError(e.to_string()))?;
+    let mut out = String::from(
+        "# twirl sim configuration: `twirl sim --config FILE` reads it; flags given on the\n\
+         # command line override it. Lengths in m, masses in kg, times in s, forces in N.\n",
+    );
+    let mut table = String::new();
+    for line in plain.lines() {
+        let trimmed = line.trim();
+        let (path, header) =
+            if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.strip_suffix(']')) {
+                table = name.to_owned();
+                (name.to_owned(), true)
+            } else if let Some((key, _)) = trimmed.split_once(" = ") {
+                let key = key.trim();
+                if table.is_empty() {
+                    (key.to_owned(), false)
+                } else {
+                    (format!("{table}.{key}"), false)
+                }
+            } else {
+                out.push_str(line);
+                out.push('\n');
+                continue;
+            };
+        let doc = doc_of(&path).ok_or_else(|| {
+            DocumentError(format!("configuration field {path} has no documentation"))
+        })?;
+        if header && !out.ends_with("\n\n") {
+            out.push('\n');
+        }
+        for doc_line in wrap(doc, 88) {
+            out.push_str("# ");
+            out.push_str(&doc_line);
+            out.push('\n');
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+/// The default configuration, documented: what `twirl config` prints.
+pub fn documented_default_toml() -> Result<String, DocumentError> {
+    documented_toml(&RunConfig::default())
+}
+
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let Some(last) = lines.last_mut() else { break };
+        if !last.is_empty() && last.len() + 1 + word.len() > width {
+            lines.push(word.to_owned());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use twirl_sim::{BarShape, Mode};
+
+    #[test]
+    fn the_documented_default_reads_back_as_the_default() {
+        let text = documented_default_toml().unwrap();
+        assert_eq!(
+            RunConfig::from_toml(&text, "f.toml").unwrap(),
+            RunConfig::default()
+        );
+        // Every key line has a comment right above it.
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, line) in lines.iter().enumerate() {
+            if line.contains(" = ") && !line.starts_with('#') {
+                assert!(lines[i - 1].starts_with("# "), "{line} undocumented");
+            }
+        }
+        assert!(text.contains("# Coulomb friction coefficient mu"), "{text}");
+    }
+
+    #[test]
+    fn other_shapes_and_modes_are_documented_too() {
+        for shape in [
+            BarShape::Rectangle {
+                width_m: 0.06,
+                height_m: 0.04,
+            },
+            BarShape::Triangle { side_m: 0.07 },
+            BarShape::Polygon {
+                vertices_m: vec![[0.0, 0.0], [0.03, 0.0], [0.0, 0.03]],
+            },
+        ] {
+            let mut c = RunConfig {
+                sim: SimConfig::for_mode(Mode::ThreeD),
+                ..RunConfig::default()
+            };
+            c.sim.bar.shape = shape;
+            let text = documented_toml(&c).unwrap();
+            assert_eq!(RunConfig::from_toml(&text, "f.toml").unwrap().sim, c.sim);
+        }
+    }
+
+    #[test]
+    fn bad_files_name_the_file_field_and_value() {
+        let e = RunConfig::from_toml("[sim.bar]\nmass_kg = -1.0\n", "run.toml").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "run.toml: sim.bar.mass_kg = -1: must be finite and > 0"
+        );
+        let e = RunConfig::from_toml("[run]\nregrasps = 0\n", "run.toml").unwrap_err();
+        assert_eq!(e.to_string(), "run.toml: run.regrasps = 0: must be >= 1");
+        let e = RunConfig::from_toml("[sim.hand]\nfriction = [0.5, 0.5]\n", "a.toml").unwrap_err();
+        assert!(e.to_string().starts_with("a.toml: line 2:"), "{e}");
+        let e = RunConfig::from_toml("[sim.bar]\nmas_kg = 1.0\n", "a.toml").unwrap_err();
+        assert!(e.to_string().contains("mas_kg"), "{e}");
+        // Truncated mid-table header.
+        let e = RunConfig::from_toml("[run]\nregrasps = 3\n[sim.ha", "cut.toml").unwrap_err();
+        assert!(e.to_string().starts_with("cut.toml: line 3"), "{e}");
+        assert!(!e.to_string().contains('\n'));
+        let e = RunConfig::from_toml("[run]\nservo_rate_hz = 5000.0\n", "a.toml").unwrap_err();
+        assert!(e.to_string().contains("run.servo_rate_hz = 5000"), "{e}");
+    }
+}

@@ -1,0 +1,170 @@
+//! The simulator's state as a [`LogFrame`]: the one conversion from twirl-sim's types to
+//! the log's.
+//!
+//! Contacts: the force angle is measured from the inward normal, signed in planar mode
+//! along t = n rotated +90 degrees about the twirl axis (world z), as the paper's section 2
+//! measures it; in 3D the tangential force is its magnitude in the contact plane. A contact
+//! counts as slipping while the bar's surface slides past the fingertip faster than
+//! [`SLIP_SPEED_M_S`].
+
+use nalgebra::{UnitQuaternion, Vector3};
+use twirl_servo::gait::{Operation, Phase};
+use twirl_sim::{FingerContact, Mode, Scene, Simulation, TwirlController};
+
+use super::timed::{ServoTiming, Timed};
+use crate::log::{
+    BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
+    LinkSegment, LogFrame, ServoFrame,
+};
+
+/// Slip speed above which a contact is flagged as slipping, m/s: well above the creep of a
+/// sticking contact at the default contact stiffness.
+pub const SLIP_SPEED_M_S: f32 = 2e-3;
+
+/// The run being logged.
+pub type TwirlSimulation = Simulation<Timed<TwirlController>>;
+
+fn v3(v: &Vector3<f32>) -> [f64; 3] {
+    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+}
+
+/// The gait phase's number and name.
+pub fn phase_name(phase: Phase) -> (u32, &'static str) {
+    match phase {
+        Phase::Lift => (0, "lift"),
+        Phase::Travel => (1, "travel"),
+        Phase::Land => (2, "land"),
+        Phase::Sweep => (3, "sweep"),
+    }
+}
+
+/// What a finger is doing in the paper's words (Figure 3-3).
+pub fn operation_name(operation: Operation) -> &'static str {
+    match operation {
+        Operation::BringAround => "bring around",
+        Operation::ForceTowardNextLower => "force toward next lower",
+        Operation::RollAboutNextHigher => "roll about next higher",
+    }
+}
+
+fn contact_frame(c: &FingerContact, mu: f32, mode: Mode) -> Option<ContactFrame> {
+    if !c.touching {
+        return None;
+    }
+    let tangential = match mode {
+        Mode::Planar => {
+            let t = Vector3::new(-c.normal.y, c.normal.x, 0.0);
+            c.force.dot(&t)
+        }
+        Mode::ThreeD => c.tangential_force,
+    };
+    Some(ContactFrame {
+        point_m: v3(&c.point),
+        normal: v3(&c.normal),
+        force_n: v3(&c.force),
+        normal_force_n: f64::from(c.normal_force),
+        tangential_force_n: f64::from(tangential),
+        force_angle_rad: f64::from(tangential.atan2(c.normal_force)),
+        friction_angle_rad: f64::from(mu.atan()),
+        slipping: c.slip_velocity.norm() > SLIP_SPEED_M_S,
+    })
+}
+
+fn bar_frame(scene: &Scene) -> BarFrame {
+    let pose = scene.bar_pose();
+    let q = UnitQuaternion::from_rotation_matrix(&pose.rotation);
+    BarFrame {
+        position_m: v3(&pose.position),
+        orientation_xyzw: [q.i, q.j, q.k, q.w].map(f64::from),
+        cross_section_m: scene
+            .section()
+            .vertices()
+            .iter()
+            .map(|v| [f64::from(v[0]), f64::from(v[1])])
+            .collect(),
+        length_m: f64::from(scene.config().bar.length_m),
+    }
+}
+
+/// The frame at the simulation's current step.
+pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
+    let scene = sim.scene();
+    let controller = sim.controller().inner();
+    let status = controller.status();
+    let output = controller.last_output();
+    let sensors = scene.joint_sensors();
+    let torques = scene.joint_torques();
+    let contacts = scene.contacts();
+    let config = scene.config();
+    let fingers = (0..3)
+        .map(|f| {
+            let shape = scene.finger_shape(f);
+            let links = shape
+                .map(|s| {
+                    s.links
+                        .iter()
+                        .map(|l| LinkSegment {
+                            start_m: v3(&l.start_m),
+                            end_m: v3(&l.end_m),
+                            radius_m: f64::from(l.radius_m),
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            let tip = shape.map_or_else(Fingertip::default, |s| {
+                let t = s.fingertip;
+                let axis = t.end_m - t.start_m;
+                Fingertip {
+                    position_m: v3(&((t.start_m + t.end_m) * 0.5)),
+                    axis: v3(&axis),
+                    radius_m: f64::from(t.radius_m),
+                    length_m: f64::from(axis.norm()),
+                }
+            });
+            let commanded = output
+                .map(|o| CommandedForce {
+                    spherical_n: v3(&o.fingers[f].spherical.spherical),
+                    cartesian_n: v3(&o.fingers[f].force),
+                })
+                .unwrap_or_default();
+            FingerFrame {
+                links,
+                tip,
+                joints: JointFrame {
+                    angles_rad: sensors.angles[f].iter().map(|&a| f64::from(a)).collect(),
+                    velocities_rad_s: sensors.velocities[f]
+                        .iter()
+                        .map(|&a| f64::from(a))
+                        .collect(),
+                    torques_nm: torques[f].iter().map(|&a| f64::from(a)).collect(),
+                },
+                commanded,
+                contact: contact_frame(&contacts[f], config.hand.friction[f], config.mode),
+                operation: operation_name(status.operations[f]).to_owned(),
+                tendon_tensions_n: None,
+            }
+        })
+        .collect();
+    let (phase, name) = phase_name(status.phase);
+    let ServoTiming {
+        execution_time_s,
+        jitter_s,
+        overruns,
+        ..
+    } = sim.controller().timing();
+    LogFrame {
+        time_ns: (scene.time_s() * 1e9).round() as u64,
+        bar: bar_frame(scene),
+        fingers,
+        gait: GaitFrame {
+            phase,
+            phase_name: format!("regrasp {}: {name}", status.regrasp + 1),
+            regrasps: sim.regrasps().len() as u32,
+        },
+        servo: ServoFrame {
+            execution_time_s,
+            jitter_s,
+            overruns,
+        },
+    }
+}

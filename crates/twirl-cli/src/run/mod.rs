@@ -1,0 +1,196 @@
+//! `twirl sim` as a library: the run's configuration ([`config`]), the simulator built from
+//! it ([`Run`]), its state as log frames ([`frame_of`]) and its summary ([`summary`]).
+//!
+//! ```no_run
+//! use twirl_cli::run::{Run, config::RunConfig};
+//! let mut config = RunConfig::default();
+//! config.run.duration_s = 1.0;
+//! let mut run = Run::new(&config)?;
+//! while run.stop().is_none() {
+//!     run.step();
+//! }
+//! println!("{}", run.summary(0.0, false));
+//! # Ok::<(), twirl_cli::run::RunError>(())
+//! ```
+
+pub mod config;
+pub mod frame_of;
+pub mod summary;
+pub mod timed;
+
+use std::fmt;
+
+use twirl_servo::force_servo::ServoConfig;
+use twirl_servo::gait::GaitConfig;
+use twirl_servo::scheduler::SchedulerConfig;
+use twirl_sim::{Scene, Simulation, TwirlController, WristGains};
+
+use self::config::RunConfig;
+use self::frame_of::TwirlSimulation;
+use self::summary::RunSummary;
+use self::timed::Timed;
+use crate::log::LogFrame;
+
+/// The paper's rates (twirl-servo's [`SchedulerConfig::paper`]): force servo, tendon
+/// servo, Hz.
+pub fn paper_rates_hz() -> (f64, f64) {
+    let paper = SchedulerConfig::paper();
+    let base = paper.base_hz();
+    let [tendon, force] = paper.groups;
+    (
+        f64::from(force.rate_hz(base)),
+        f64::from(tendon.rate_hz(base)),
+    )
+}
+
+/// Why a run could not start.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunError {
+    /// The configuration is invalid: `field = value: reason`.
+    Config(String),
+    /// A feature the configuration asks for is not simulated yet.
+    Unavailable(String),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Config(m) | Self::Unavailable(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// The requested regrasps are done.
+    Regrasps,
+    /// The requested simulated time is up.
+    Duration,
+    /// A failure ended it.
+    Failure,
+}
+
+/// A run of the twirl in the simulator.
+pub struct Run {
+    sim: TwirlSimulation,
+    regrasps: usize,
+    end_s: f64,
+}
+
+impl Run {
+    /// Builds the scene and the controller of `config`, checking it first.
+    pub fn new(config: &RunConfig) -> Result<Self, RunError> {
+        config.validate().map_err(RunError::Config)?;
+        if config.run.tendons {
+            return Err(RunError::Unavailable(
+                "run.tendons = true: the tendon model is not available in the simulator yet".into(),
+            ));
+        }
+        let sim_error = |e: twirl_sim::ConfigError| RunError::Config(format!("sim.{e}"));
+        let scene = Scene::new(&config.sim).map_err(sim_error)?;
+        let controller = TwirlController::new(
+            scene.setup(),
+            config.sim.hand.layout,
+            ServoConfig::default(),
+            GaitConfig::default(),
+            (1.0 / config.run.servo_rate_hz) as f32,
+            WristGains::default(),
+        )
+        .map_err(|e| RunError::Config(format!("the gait cannot start on this hand: {e}")))?;
+        let sim = Simulation::new(&config.sim, Timed::new(controller), config.failure)
+            .map_err(sim_error)?;
+        Ok(Self {
+            sim,
+            regrasps: config.run.regrasps as usize,
+            end_s: config.run.duration_s,
+        })
+    }
+
+    /// Why the run should stop now, if it should (checked before each step, as
+    /// [`Simulation::run`] does).
+    pub fn stop(&self) -> Option<Stop> {
+        if self.sim.failure().is_some() {
+            Some(Stop::Failure)
+        } else if self.sim.regrasps().len() >= self.regrasps {
+            Some(Stop::Regrasps)
+        } else if self.sim.scene().time_s() >= self.end_s {
+            Some(Stop::Duration)
+        } else {
+            None
+        }
+    }
+
+    /// One physics step.
+    pub fn step(&mut self) {
+        self.sim.step();
+    }
+
+    /// Simulated time, s.
+    pub fn time_s(&self) -> f64 {
+        self.sim.scene().time_s()
+    }
+
+    /// Simulated time, ns (the log time).
+    pub fn time_ns(&self) -> u64 {
+        (self.time_s() * 1e9).round() as u64
+    }
+
+    /// Regrasps completed.
+    pub fn regrasps(&self) -> usize {
+        self.sim.regrasps().len()
+    }
+
+    /// Regrasps the run stops at.
+    pub fn target_regrasps(&self) -> usize {
+        self.regrasps
+    }
+
+    /// The bar's rotation so far, degrees.
+    pub fn rotation_deg(&self) -> f64 {
+        self.sim.tracker().rotation().to_degrees()
+    }
+
+    /// The state now, for the log and the animation.
+    pub fn frame(&self) -> LogFrame {
+        frame_of::log_frame(&self.sim)
+    }
+
+    /// The simulation.
+    pub fn simulation(&self) -> &TwirlSimulation {
+        &self.sim
+    }
+
+    /// The summary so far, with the run's whole wall time.
+    pub fn summary(&self, wall_seconds: f64, interrupted: bool) -> RunSummary {
+        RunSummary::new(&self.sim.summary(), wall_seconds, interrupted)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_preset_is_33_and_100_hz() {
+        let (servo, tendon) = paper_rates_hz();
+        assert!((servo - 100.0 / 3.0).abs() < 1e-3, "{servo}");
+        assert!((tendon - 100.0).abs() < 1e-6, "{tendon}");
+    }
+
+    #[test]
+    fn tendons_are_refused_until_simulated_and_bad_fields_are_named() {
+        let mut c = RunConfig::default();
+        c.run.tendons = true;
+        assert!(matches!(Run::new(&c), Err(RunError::Unavailable(_))));
+        let mut c = RunConfig::default();
+        c.sim.hand.friction[2] = -0.5;
+        let e = Run::new(&c).err().unwrap();
+        assert_eq!(
+            e.to_string(),
+            "sim.hand.friction[2] = -0.5: must be finite and >= 0"
+        );
+    }
+}

@@ -1,0 +1,171 @@
+//! [`RunSummary`]: what `twirl sim --json` prints, what the log's `summary` record holds,
+//! and the table at the end of a run.
+
+use std::fmt;
+
+use serde::Serialize;
+use twirl_sim::Summary;
+
+/// One regrasp, ground truth.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RegraspSummary {
+    /// 1 for the first.
+    pub index: u32,
+    /// Rotation of the bar over the regrasp, degrees.
+    pub rotation_deg: f64,
+    /// Rotation during its slip phase (section 2's three-finger grasp), degrees.
+    pub measured_slip_deg: f64,
+    /// Eq 13's prediction for that phase, degrees (`null` if it had none).
+    pub predicted_slip_deg: Option<f64>,
+    /// The finger that slid most in the slip phase (0 is the thumb), if any slid.
+    pub slipped_finger: Option<usize>,
+    /// Start and end, simulated s.
+    pub start_s: f64,
+    /// End, simulated s.
+    pub end_s: f64,
+}
+
+/// The run's summary. The keys the issue asks for come first; `per_regrasp_deg`,
+/// `predicted_slip_deg` and `measured_slip_deg` have one entry per completed regrasp.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Regrasps completed.
+    pub regrasps_completed: usize,
+    /// Total rotation about the long axis, degrees, unwrapped (counter-clockwise positive).
+    pub rotation_deg: f64,
+    /// Whole half-revolutions turned.
+    pub half_revolutions: u32,
+    /// Each completed regrasp's rotation, degrees.
+    pub per_regrasp_deg: Vec<f64>,
+    /// Eq 13's prediction of each regrasp's slip-phase rotation, degrees (`null` where the
+    /// grasp at the phase's start gave none).
+    pub predicted_slip_deg: Vec<Option<f64>>,
+    /// Each regrasp's measured slip-phase rotation, degrees.
+    pub measured_slip_deg: Vec<f64>,
+    /// Net translation of the bar's centre from its start, mm.
+    pub net_slip_mm: f64,
+    /// `null`, or how the run failed: dropped, yaw, collision, jammed or diverged.
+    pub failure: Option<String>,
+    /// What was seen at the failure.
+    pub failure_detail: Option<String>,
+    /// Simulated time of the failure, s.
+    pub failure_time_s: Option<f64>,
+    /// Simulated time, s.
+    pub sim_seconds: f64,
+    /// Wall time of the whole run, logging included, s.
+    pub wall_seconds: f64,
+    /// Physics steps (with the controller) per wall second, logging excluded.
+    pub steps_per_second: f64,
+    /// Simulated seconds per wall second, logging included.
+    pub real_time_factor: f64,
+    /// Net translation per revolution, mm (`null` below one revolution).
+    pub translation_per_revolution_mm: Option<f64>,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// Whether Ctrl-C stopped the run.
+    pub interrupted: bool,
+    /// Per regrasp, in full.
+    pub regrasps: Vec<RegraspSummary>,
+}
+
+impl RunSummary {
+    /// From the simulator's summary, the wall time of the whole run, and whether it was
+    /// interrupted.
+    pub fn new(s: &Summary, wall_seconds: f64, interrupted: bool) -> Self {
+        let regrasps: Vec<RegraspSummary> = s
+            .regrasps
+            .iter()
+            .map(|r| RegraspSummary {
+                index: r.index,
+                rotation_deg: r.rotation_deg,
+                measured_slip_deg: r.slip_phase_rotation_deg,
+                predicted_slip_deg: r
+                    .predicted_slip_rotation_deg
+                    .as_ref()
+                    .ok()
+                    .map(|&d| f64::from(d)),
+                slipped_finger: r.slipped_finger,
+                start_s: r.start_s,
+                end_s: r.end_s,
+            })
+            .collect();
+        Self {
+            regrasps_completed: regrasps.len(),
+            rotation_deg: s.rotation_deg,
+            half_revolutions: s.half_revolutions,
+            per_regrasp_deg: regrasps.iter().map(|r| r.rotation_deg).collect(),
+            predicted_slip_deg: regrasps.iter().map(|r| r.predicted_slip_deg).collect(),
+            measured_slip_deg: regrasps.iter().map(|r| r.measured_slip_deg).collect(),
+            net_slip_mm: f64::from(s.translation_m) * 1e3,
+            failure: s.failure.as_ref().map(|f| f.mode.to_string()),
+            failure_detail: s.failure.as_ref().map(|f| f.detail.clone()),
+            failure_time_s: s.failure.as_ref().map(|f| f.time_s),
+            sim_seconds: s.sim_time_s,
+            wall_seconds,
+            steps_per_second: s.steps_per_s(),
+            real_time_factor: if wall_seconds > 0.0 {
+                s.sim_time_s / wall_seconds
+            } else {
+                0.0
+            },
+            translation_per_revolution_mm: s
+                .translation_per_revolution_m
+                .map(|m| f64::from(m) * 1e3),
+            steps: s.steps,
+            interrupted,
+            regrasps,
+        }
+    }
+}
+
+fn finger(f: Option<usize>) -> String {
+    f.map_or_else(|| "none".to_owned(), |f| format!("finger {f}"))
+}
+
+/// The short table printed at the end of a run.
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if !self.regrasps.is_empty() {
+            writeln!(f, "regrasp  rotation   slip phase  eq 13      slipped")?;
+            for r in &self.regrasps {
+                let predicted = r
+                    .predicted_slip_deg
+                    .map_or_else(|| "-".to_owned(), |d| format!("{d:.1} deg"));
+                writeln!(
+                    f,
+                    "{:<8} {:<10} {:<11} {:<10} {}",
+                    r.index,
+                    format!("{:.1} deg", r.rotation_deg),
+                    format!("{:.1} deg", r.measured_slip_deg),
+                    predicted,
+                    finger(r.slipped_finger)
+                )?;
+            }
+        }
+        let outcome = match (&self.failure, self.interrupted) {
+            (Some(mode), _) => format!(
+                "failed: {mode} at {:.2} s ({})",
+                self.failure_time_s.unwrap_or(self.sim_seconds),
+                self.failure_detail.as_deref().unwrap_or("")
+            ),
+            (None, true) => "interrupted (Ctrl-C)".to_owned(),
+            (None, false) => "no failure".to_owned(),
+        };
+        writeln!(
+            f,
+            "regrasps     {} completed, {outcome}",
+            self.regrasps_completed
+        )?;
+        writeln!(
+            f,
+            "rotation     {:.1} deg ({} half-revolutions)",
+            self.rotation_deg, self.half_revolutions
+        )?;
+        writeln!(f, "translation  {:.2} mm from the start", self.net_slip_mm)?;
+        write!(
+            f,
+            "time         {:.2} s simulated in {:.2} s ({:.1}x real time, {:.0} steps/s)",
+            self.sim_seconds, self.wall_seconds, self.real_time_factor, self.steps_per_second
+        )
+    }
+}
