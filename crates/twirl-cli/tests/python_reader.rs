@@ -2,6 +2,8 @@
 //! tests/read_mcap.py. Skipped, with a note, where python3 or the package is missing
 //! (install it with `python3 -m pip install mcap`).
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -51,6 +53,45 @@ fn write_run(path: &Path, rotation_deg: f64, claimed_deg: f64, tendons: bool) {
     let mut summary = synthetic::summary(rotation_deg.to_radians(), &frames);
     summary["rotation_deg"] = json!(claimed_deg);
     log.finish(&summary).unwrap();
+}
+
+#[test]
+fn a_simulated_run_reads_back_and_its_bar_pose_agrees_with_the_summary() {
+    if !python_with_mcap() {
+        return;
+    }
+    let dir = support::scratch("python-reader", "sim");
+    let path = dir.join("run.mcap");
+    let out = support::twirl(&[
+        "sim",
+        "--regrasps",
+        "1",
+        "--duration",
+        "2.5",
+        "--out",
+        path.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rotation = summary["rotation_deg"].as_f64().unwrap();
+    // Something to compare: a regrasp turns the bar by tens of degrees.
+    if summary["regrasps_completed"] == 1 {
+        assert!(rotation.abs() > 10.0, "{summary}");
+    }
+    let read = read_with_python(&path);
+    let stdout = String::from_utf8_lossy(&read.stdout);
+    assert!(
+        read.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&read.stderr)
+    );
+    // The reader's own unwrapping of /bar/pose, within its 1 degree of the summary.
+    assert!(
+        stdout.contains(&format!("(summary {rotation:.3})")),
+        "{stdout}"
+    );
+    assert!(stdout.contains("ok: 8 channels"), "{stdout}");
 }
 
 #[test]

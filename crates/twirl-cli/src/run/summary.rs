@@ -17,6 +17,8 @@ pub struct RegraspSummary {
     pub measured_slip_deg: f64,
     /// Eq 13's prediction for that phase, degrees (`null` if it had none).
     pub predicted_slip_deg: Option<f64>,
+    /// Why there is no prediction, when there is none.
+    pub no_prediction_because: Option<String>,
     /// The finger that slid most in the slip phase (0 is the thumb), if any slid.
     pub slipped_finger: Option<usize>,
     /// Start and end, simulated s.
@@ -84,6 +86,7 @@ impl RunSummary {
                     .as_ref()
                     .ok()
                     .map(|&d| f64::from(d)),
+                no_prediction_because: r.predicted_slip_rotation_deg.clone().err(),
                 slipped_finger: r.slipped_finger,
                 start_s: r.start_s,
                 end_s: r.end_s,
