@@ -9,8 +9,8 @@ use serde::Serialize;
 use serde_json::Value;
 
 use super::schema::{
-    array, boolean, color, count, duration, number, object, point3, pose, quaternion, root, string,
-    time, vector3,
+    array, boolean, color, count, duration, number, object, point3, pose, primitive, quaternion,
+    root, string, time, vector3,
 };
 
 /// Schema name of `/scene`.
@@ -370,60 +370,54 @@ fn unused(title: &str) -> Value {
 }
 
 fn arrow_schema() -> Value {
-    object(
+    primitive(
         "foxglove.ArrowPrimitive",
         "an arrow; identity orientation points along +x",
+        "tail position and direction",
         &[
-            ("pose", pose("tail position and direction")),
             ("shaft_length", number("shaft length, m")),
             ("shaft_diameter", number("shaft diameter, m")),
             ("head_length", number("head length, m")),
             ("head_diameter", number("head diameter, m")),
-            ("color", color("colour")),
         ],
     )
 }
 
 fn sphere_schema() -> Value {
-    object(
+    primitive(
         "foxglove.SpherePrimitive",
         "a sphere",
-        &[
-            ("pose", pose("centre")),
-            ("size", vector3("diameters, m")),
-            ("color", color("colour")),
-        ],
+        "centre",
+        &[("size", vector3("diameters, m"))],
     )
 }
 
 fn cylinder_schema() -> Value {
-    object(
+    primitive(
         "foxglove.CylinderPrimitive",
         "a cylinder or cone, flat faces perpendicular to local z",
+        "centre",
         &[
-            ("pose", pose("centre")),
             ("size", vector3("bounding box size, m")),
             ("bottom_scale", number("bottom diameter fraction, 0 to 1")),
             ("top_scale", number("top diameter fraction, 0 to 1")),
-            ("color", color("colour")),
         ],
     )
 }
 
 fn line_schema() -> Value {
-    object(
+    primitive(
         "foxglove.LinePrimitive",
         "points joined by lines",
+        "origin of the points",
         &[
             (
                 "type",
                 count("foxglove.LineType: 0 LINE_STRIP, 1 LINE_LOOP, 2 LINE_LIST"),
             ),
-            ("pose", pose("origin of the points")),
             ("thickness", number("thickness, m")),
             ("scale_invariant", boolean("thickness in pixels")),
             ("points", array(point3("a point"), "points")),
-            ("color", color("colour")),
             ("colors", array(color("a colour"), "per-point colours")),
             ("indices", array(count("an index"), "indices into points")),
         ],
@@ -431,13 +425,12 @@ fn line_schema() -> Value {
 }
 
 fn triangles_schema() -> Value {
-    object(
+    primitive(
         "foxglove.TriangleListPrimitive",
         "triangles, vertices taken three at a time",
+        "origin of the points",
         &[
-            ("pose", pose("origin of the points")),
             ("points", array(point3("a vertex"), "vertices")),
-            ("color", color("colour")),
             ("colors", array(color("a colour"), "per-vertex colours")),
             ("indices", array(count("an index"), "indices into points")),
         ],

@@ -268,6 +268,29 @@ fn numbered<T>(frame: &LogFrame, f: impl Fn(usize, &super::frame::FingerFrame) -
         .collect()
 }
 
+/// A channel's schema with a timestamp and one `finger_title` entry a finger: its number
+/// and `fields`.
+fn finger_channel(
+    name: &str,
+    description: &str,
+    finger_title: &str,
+    finger_description: &str,
+    fields: &[(&str, Value)],
+) -> Value {
+    root(
+        name,
+        description,
+        &[
+            ("timestamp", time("simulated time")),
+            (
+                "fingers",
+                per_finger(finger_title, finger_description, fields),
+            ),
+        ],
+    )
+}
+
+/// One `title` entry a finger: its number and `fields`.
 fn per_finger(title: &str, description: &str, fields: &[(&str, Value)]) -> Value {
     let mut all = vec![("finger", count("finger number, from 1"))];
     all.extend(fields.iter().cloned());
@@ -276,103 +299,71 @@ fn per_finger(title: &str, description: &str, fields: &[(&str, Value)]) -> Value
 
 /// Schema of `/fingers/joints`.
 pub fn joints_schema() -> Value {
-    root(
+    finger_channel(
         JOINTS,
         "joint angles, velocities and torques of each finger, base joint first",
+        "twirl.FingerJoint",
+        "one finger's joints",
         &[
-            ("timestamp", time("simulated time")),
+            ("angles_rad", array(number("angle, rad"), "joint angles")),
             (
-                "fingers",
-                per_finger(
-                    "twirl.FingerJoint",
-                    "one finger's joints",
-                    &[
-                        ("angles_rad", array(number("angle, rad"), "joint angles")),
-                        (
-                            "velocities_rad_s",
-                            array(number("velocity, rad/s"), "joint velocities"),
-                        ),
-                        ("torques_nm", array(number("torque, N m"), "joint torques")),
-                    ],
-                ),
+                "velocities_rad_s",
+                array(number("velocity, rad/s"), "joint velocities"),
             ),
+            ("torques_nm", array(number("torque, N m"), "joint torques")),
         ],
     )
 }
 
 /// Schema of `/fingers/force`.
 pub fn force_schema() -> Value {
-    root(
+    finger_channel(
         FORCE,
         "the fingertip force each finger's servo commands, spherical (eq. 16) and Cartesian",
+        "twirl.FingerForce",
+        "one finger's commanded force",
         &[
-            ("timestamp", time("simulated time")),
-            (
-                "fingers",
-                per_finger(
-                    "twirl.FingerForce",
-                    "one finger's commanded force",
-                    &[
-                        ("spherical_r_n", number("radial component, N")),
-                        ("spherical_theta_n", number("theta component, N")),
-                        ("spherical_phi_n", number("phi component, N")),
-                        ("x_n", number("world x, N")),
-                        ("y_n", number("world y, N")),
-                        ("z_n", number("world z, N")),
-                    ],
-                ),
-            ),
+            ("spherical_r_n", number("radial component, N")),
+            ("spherical_theta_n", number("theta component, N")),
+            ("spherical_phi_n", number("phi component, N")),
+            ("x_n", number("world x, N")),
+            ("y_n", number("world y, N")),
+            ("z_n", number("world z, N")),
         ],
     )
 }
 
 /// Schema of `/tendons`.
 pub fn tendons_schema() -> Value {
-    root(
+    finger_channel(
         TENDONS,
         "tendon tensions of each finger",
-        &[
-            ("timestamp", time("simulated time")),
-            (
-                "fingers",
-                per_finger(
-                    "twirl.FingerTendons",
-                    "one finger's tendons",
-                    &[("tensions_n", array(number("tension, N"), "tensions"))],
-                ),
-            ),
-        ],
+        "twirl.FingerTendons",
+        "one finger's tendons",
+        &[("tensions_n", array(number("tension, N"), "tensions"))],
     )
 }
 
 /// Schema of `/contacts`.
 pub fn contacts_schema() -> Value {
-    root(
+    finger_channel(
         CONTACTS,
         "ground-truth contact forces and angles of each finger",
+        "twirl.FingerContact",
+        "one finger's contact",
         &[
-            ("timestamp", time("simulated time")),
+            ("in_contact", boolean("touches the bar")),
+            ("normal_force_n", number("normal force, N")),
+            ("tangential_force_n", number("tangential force, N")),
             (
-                "fingers",
-                per_finger(
-                    "twirl.FingerContact",
-                    "one finger's contact",
-                    &[
-                        ("in_contact", boolean("touches the bar")),
-                        ("normal_force_n", number("normal force, N")),
-                        ("tangential_force_n", number("tangential force, N")),
-                        (
-                            "force_angle_deg",
-                            optional_number("force angle from the inward normal, degrees"),
-                        ),
-                        (
-                            "friction_angle_deg",
-                            optional_number("friction angle atan(mu), degrees"),
-                        ),
-                        ("slipping", boolean("the contact slides")),
-                    ],
-                ),
+                "force_angle_deg",
+                optional_number("force angle from the inward normal, degrees"),
             ),
+            (
+                "friction_angle_deg",
+                optional_number("friction angle atan(mu), degrees"),
+            ),
+            ("slipping", boolean("the contact slides")),
         ],
     )
 }

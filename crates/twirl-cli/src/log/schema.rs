@@ -138,6 +138,19 @@ pub(crate) fn color(description: &str) -> Value {
     )
 }
 
+/// A `foxglove.*Primitive`: `pose` (described by `pose_description`), `fields` and the
+/// `color` every primitive has.
+pub(crate) fn primitive(
+    title: &str,
+    description: &str,
+    pose_description: &str,
+    fields: &[(&str, Value)],
+) -> Value {
+    let mut all = vec![("pose", pose(pose_description)), ("color", color("colour"))];
+    all.extend(fields.iter().cloned());
+    object(title, description, &all)
+}
+
 /// The root of a channel's schema: an object whose title is the schema's name.
 pub(crate) fn root(name: &str, description: &str, properties: &[(&str, Value)]) -> Value {
     let mut schema = object(name, description, properties);
