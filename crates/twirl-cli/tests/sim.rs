@@ -188,6 +188,11 @@ fn bad_flags_and_files_are_one_line_exit_2_and_write_nothing() {
     );
     check(sim(&["--log-rate=-1"]), &["--log-rate = -1"]);
     check(sim(&["--tendons"]), &["--tendons", "not available"]);
+    // Flags that pass alone but give a hand that cannot be built: the error says so.
+    check(
+        sim(&["--finger-radius", "0.02"]),
+        &["the defaults with --finger-radius: sim.hand.finger_spacing_m = 0.012"],
+    );
 
     let bad_field = dir.join("bad-field.toml");
     std::fs::write(&bad_field, "[sim.bar]\nmass_kg = -2.0\n").unwrap();

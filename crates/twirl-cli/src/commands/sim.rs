@@ -252,14 +252,35 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
     if args.tendons {
         config.run.tendons = true;
     }
-    let source = args
-        .config
-        .as_ref()
-        .map_or_else(|| "configuration".to_owned(), |p| p.display().to_string());
     config
         .validate()
-        .map_err(|e| CliError::BadInput(format!("{source}: {e}")))?;
+        .map_err(|e| CliError::BadInput(format!("{}: {e}", source(args))))?;
     Ok(config)
+}
+
+/// Where the configuration came from, for errors found in it as a whole: the file or the
+/// defaults, and the flags that changed it.
+fn source(args: &SimArgs) -> String {
+    let mut source = args
+        .config
+        .as_ref()
+        .map_or_else(|| "the defaults".to_owned(), |p| p.display().to_string());
+    let flags: Vec<&str> = [
+        ("--mode", args.mode.is_some()),
+        ("--shape", args.shape.is_some()),
+        ("--mu", !args.mu.is_empty()),
+        ("--finger-radius", args.finger_radius.is_some()),
+        ("--seed", args.seed.is_some()),
+        ("--servo-rate", args.servo_rate.is_some()),
+        ("--preset", args.preset.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(flag, given)| given.then_some(flag))
+    .collect();
+    if !flags.is_empty() {
+        source.push_str(&format!(" with {}", flags.join(", ")));
+    }
+    source
 }
 
 fn start_error(args: &SimArgs, e: RunError) -> CliError {
@@ -267,13 +288,7 @@ fn start_error(args: &SimArgs, e: RunError) -> CliError {
         RunError::Unavailable(_) if args.tendons => CliError::BadInput(
             "--tendons: the tendon model is not available in the simulator yet".into(),
         ),
-        e => {
-            let source = args
-                .config
-                .as_ref()
-                .map_or_else(|| "configuration".to_owned(), |p| p.display().to_string());
-            CliError::BadInput(format!("{source}: {e}"))
-        }
+        e => CliError::BadInput(format!("{}: {e}", source(args))),
     }
 }
 

@@ -25,7 +25,7 @@ pub fn figure(args: &FingertipArgs) -> Result<Figure, CliError> {
         start != end && start.abs() <= MAX_LENGTH_M && end.abs() <= MAX_LENGTH_M,
         &format!("need two different lengths within +-{MAX_LENGTH_M} m"),
     )?;
-    let thetas = args.theta_c.clone().unwrap_or_else(|| vec![0.0]);
+    let thetas = args.theta_c.clone().map_or_else(|| vec![0.0], |n| n.0);
     list(
         "--theta-c",
         &thetas,

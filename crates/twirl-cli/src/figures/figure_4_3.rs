@@ -18,7 +18,10 @@ pub fn figure(args: &FingertipArgs) -> Result<Figure, CliError> {
     only_for("--l-f-range", &args.l_f_range, "4-2", "4-3")?;
     only_for("--theta-c", &args.theta_c, "4-2", "4-3")?;
     let tip = args.fingertip()?;
-    let lengths = args.l_f.clone().unwrap_or_else(|| DEFAULT_LENGTHS.to_vec());
+    let lengths = args
+        .l_f
+        .clone()
+        .map_or_else(|| DEFAULT_LENGTHS.to_vec(), |n| n.0);
     list(
         "--l-f",
         &lengths,

@@ -25,7 +25,7 @@ use twirl_core::finger::{StanfordJplDimensions, StanfordJplHandLayout};
 
 use super::bar::MAX_FORCE_N;
 use super::plot::{Panel, Series};
-use super::{Csv, OutputArgs, check, deg, finite, friction};
+use super::{Csv, Numbers, OutputArgs, check, deg, finite, friction};
 use crate::error::CliError;
 
 /// The largest fingertip radius accepted, m.
@@ -62,23 +62,13 @@ pub struct FingertipArgs {
     pub l_f_range: Option<[f32; 2]>,
     /// Figure 4-2 only: theta_c of the lines of contacts, deg from the pad
     /// [default: 0, "along the bottom of the finger"].
-    #[arg(
-        long = "theta-c",
-        value_name = "DEG,...",
-        value_delimiter = ',',
-        allow_hyphen_values = true
-    )]
-    pub theta_c: Option<Vec<f32>>,
+    #[arg(long = "theta-c", value_name = "DEG,...", value_parser = super::parse_list, allow_hyphen_values = true)]
+    pub theta_c: Option<Numbers>,
     /// Figure 4-3 only: l_f of each circle of contacts round the
     /// fingertip, m [default: 0.02,0.03,0.04,0.05,0.06; the servo assumes
     /// 0.05].
-    #[arg(
-        long = "l-f",
-        value_name = "M,...",
-        value_delimiter = ',',
-        allow_hyphen_values = true
-    )]
-    pub l_f: Option<Vec<f32>>,
+    #[arg(long = "l-f", value_name = "M,...", value_parser = super::parse_list, allow_hyphen_values = true)]
+    pub l_f: Option<Numbers>,
     #[command(flatten)]
     pub output: OutputArgs,
 }

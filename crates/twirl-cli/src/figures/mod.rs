@@ -192,6 +192,22 @@ pub fn only_for<T>(
     }
 }
 
+/// A comma-separated list of numbers, checked by the figure that uses it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Numbers(pub Vec<f32>);
+
+/// clap parser for "A,B,..." (one or more numbers).
+pub fn parse_list(text: &str) -> Result<Numbers, String> {
+    text.split(',')
+        .map(|part| {
+            part.trim()
+                .parse::<f32>()
+                .map_err(|_| format!("{part} is not a number"))
+        })
+        .collect::<Result<Vec<f32>, String>>()
+        .map(Numbers)
+}
+
 /// clap parser for "A,B" (two numbers).
 pub fn parse_pair(text: &str) -> Result<[f32; 2], String> {
     parse_numbers(text)
@@ -297,14 +313,14 @@ mod tests {
             let args = fingertip::FingertipArgs {
                 posture, force, r_f, mu,
                 l_f_range: Some([l0, l1]),
-                theta_c: Some(vec![theta]),
+                theta_c: Some(Numbers(vec![theta])),
                 l_f: None,
                 output: output(samples),
             };
             if let Ok(f) = figure_4_2::figure(&args) {
                 prop_assert!(plot::render_svg(&f.plot).is_ok());
             }
-            let args = fingertip::FingertipArgs { l_f_range: None, theta_c: None, l_f: Some(vec![l0, l1]), ..args };
+            let args = fingertip::FingertipArgs { l_f_range: None, theta_c: None, l_f: Some(Numbers(vec![l0, l1])), ..args };
             if let Ok(f) = figure_4_3::figure(&args) {
                 prop_assert!(plot::render_svg(&f.plot).is_ok());
             }
