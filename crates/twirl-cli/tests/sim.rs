@@ -280,7 +280,7 @@ fn ctrl_c_finishes_the_log_with_what_was_simulated() {
     let dir = scratch("sim-cli", "interrupt");
     let out = path_in(&dir, "run.mcap");
     // Far longer than the test waits.
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_twirl"))
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_twirl"))
         .args([
             "sim",
             "--duration",
@@ -297,6 +297,9 @@ fn ctrl_c_finishes_the_log_with_what_was_simulated() {
         .unwrap();
     // Wait until the run has started (its temporary log is in the directory).
     while files_in(&dir).is_empty() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("twirl sim ended before it was interrupted: {status}");
+        }
         std::thread::yield_now();
     }
     std::thread::sleep(std::time::Duration::from_millis(300));
