@@ -73,7 +73,11 @@ impl HandGeometry {
 /// Contacts on the bar's parallel faces: the thumb centred on the -y face,
 /// fingers 2 and 3 at -x and +x on the +y face; returned with the faces'
 /// inward normals.
-fn pinch_contacts(across_flats: f32, spacing: f32, z: f32) -> [(Vector3<f32>, Vector3<f32>); 3] {
+pub(super) fn pinch_contacts(
+    across_flats: f32,
+    spacing: f32,
+    z: f32,
+) -> [(Vector3<f32>, Vector3<f32>); 3] {
     let a = 0.5 * across_flats;
     let s = 0.5 * spacing;
     [

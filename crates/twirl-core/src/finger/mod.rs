@@ -48,6 +48,6 @@ pub use geometry::{
 pub use hand::{HandGeometry, HandGeometryError, PlanarHandLayout, StanfordJplHandLayout};
 pub use inverse::ElbowBranch;
 pub use kinematics::{FingerKinematics, joint_torques};
-pub use layout::{PlanarDimensions, StanfordJplDimensions};
+pub use layout::{AxialHandLayout, PlanarDimensions, StanfordJplDimensions};
 
 pub(crate) use kinematics::point_jacobian;
