@@ -1,14 +1,13 @@
 //! `twirl config`: the default configuration of `twirl sim` as TOML, every field
 //! documented; `twirl sim --config FILE` reads it back.
 
-use std::io::Write;
-
 use clap::Args;
 use twirl_cli::run::config::{RunConfig, documented_toml};
 use twirl_sim::SimConfig;
 
 use super::sim::ModeArg;
 use crate::error::CliError;
+use crate::figures::print_stdout;
 
 /// Arguments of `twirl config`.
 #[derive(Debug, Args)]
@@ -25,9 +24,5 @@ pub fn run(args: &ConfigArgs) -> Result<(), CliError> {
         ..RunConfig::default()
     };
     let text = documented_toml(&config).map_err(|e| CliError::Failed(e.to_string()))?;
-    let mut stdout = std::io::stdout().lock();
-    stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-        .map_err(|e| CliError::Failed(format!("writing stdout: {e}")))
+    print_stdout(&text)
 }

@@ -7,7 +7,7 @@
 //! step too, so a bad path fails at once and an existing file is never replaced without
 //! `--force`.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
@@ -23,7 +23,7 @@ use twirl_cli::run::{Run, RunError, paper_rates_hz};
 use twirl_sim::{BarShape, Mode, SimConfig};
 
 use crate::error::CliError;
-use crate::figures::check;
+use crate::figures::{check, print_stdout};
 
 /// `--mode`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -445,8 +445,5 @@ fn report(args: &SimArgs, summary: &RunSummary, frames: u64) -> Result<(), CliEr
         }
         text
     };
-    let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{text}")
-        .and_then(|()| stdout.flush())
-        .map_err(|e| CliError::Failed(format!("writing stdout: {e}")))
+    print_stdout(&format!("{text}\n"))
 }

@@ -126,7 +126,8 @@ pub fn write_and_report(out_dir: &Path, figure: &Figure) -> Result<(), CliError>
     print_stdout(&out)
 }
 
-fn print_stdout(text: &str) -> Result<(), CliError> {
+/// Writes `text` to stdout; a failure (a closed pipe) is one error line.
+pub fn print_stdout(text: &str) -> Result<(), CliError> {
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
     stdout
