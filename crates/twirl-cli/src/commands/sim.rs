@@ -447,3 +447,101 @@ fn report(args: &SimArgs, summary: &RunSummary, frames: u64) -> Result<(), CliEr
     };
     print_stdout(&format!("{text}\n"))
 }
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+    use twirl_sim::HandLayoutKind;
+
+    use super::*;
+
+    #[derive(Debug, Parser)]
+    struct Line {
+        #[command(flatten)]
+        args: SimArgs,
+    }
+
+    fn config(args: &[&str]) -> Result<RunConfig, String> {
+        let line = Line::try_parse_from(std::iter::once("sim").chain(args.iter().copied()))
+            .map_err(|e| e.to_string())?;
+        configuration(&line.args).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn no_flags_is_the_printed_default() {
+        assert_eq!(config(&[]).unwrap(), RunConfig::default());
+    }
+
+    #[test]
+    fn each_flag_sets_its_field() {
+        let c = config(&[
+            "--mode",
+            "3d",
+            "--shape",
+            "rect",
+            "--mu",
+            "0.4,0.5,0.6",
+            "--finger-radius",
+            "0.004",
+            "--regrasps",
+            "3",
+            "--duration",
+            "2.5",
+            "--seed",
+            "7",
+            "--log-rate",
+            "20",
+        ])
+        .unwrap();
+        assert_eq!(c.sim.mode, Mode::ThreeD);
+        assert_eq!(c.sim.hand.layout, HandLayoutKind::StanfordJpl);
+        assert!(matches!(c.sim.bar.shape, BarShape::Rectangle { .. }));
+        assert_eq!(c.sim.hand.friction, [0.4, 0.5, 0.6]);
+        assert_eq!(c.sim.hand.fingertip_radius_m, 0.004);
+        assert_eq!((c.run.regrasps, c.run.duration_s), (3, 2.5));
+        assert_eq!((c.sim.seed, c.run.log_rate_hz), (7, 20.0));
+        assert_eq!(
+            config(&["--mu", "0.3"]).unwrap().sim.hand.friction,
+            [0.3; 3]
+        );
+        assert_eq!(
+            config(&["--mu", "0.3", "0.4", "0.5"])
+                .unwrap()
+                .sim
+                .hand
+                .friction,
+            [0.3, 0.4, 0.5]
+        );
+    }
+
+    #[test]
+    fn the_paper_preset_sets_both_rates_and_a_rate_flag_overrides_it() {
+        let c = config(&["--preset", "paper"]).unwrap();
+        assert!((c.run.servo_rate_hz - 100.0 / 3.0).abs() < 1e-3);
+        assert!((c.run.tendon_rate_hz - 100.0).abs() < 1e-3);
+        let c = config(&["--preset", "paper", "--servo-rate", "250"]).unwrap();
+        assert_eq!(c.run.servo_rate_hz, 250.0);
+        assert!((c.run.tendon_rate_hz - 100.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn bad_values_name_the_flag_and_value() {
+        for (args, says) in [
+            (&["--mu=-1"][..], "--mu = -1: must be finite and >= 0"),
+            (&["--mu", "1,2"], "--mu = 1,2: give one value, or three"),
+            (&["--regrasps", "0"], "--regrasps = 0: must be >= 1"),
+            (
+                &["--duration", "inf"],
+                "--duration = inf: must be finite and > 0",
+            ),
+            (
+                &["--tendon-rate", "0"],
+                "--tendon-rate = 0: must be finite and > 0",
+            ),
+            (&["--finger-radius=-0.01"], "--finger-radius = -0.01"),
+        ] {
+            let e = config(args).unwrap_err();
+            assert!(e.starts_with(says), "{args:?}: {e}");
+        }
+    }
+}

@@ -384,3 +384,61 @@ proptest! {
         prop_assert!(!scene.to_string().contains("null"));
     }
 }
+
+#[test]
+fn frames_of_a_simulated_run_conform_to_the_schemas_and_match_its_ground_truth() {
+    use crate::run::Run;
+    use crate::run::config::RunConfig;
+
+    let mut config = RunConfig::default();
+    config.run.duration_s = 0.25;
+    let mut run = Run::new(&config).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sim.mcap");
+    let mut log = LogWriter::create(&path, &config, false).unwrap();
+    let mut last = None;
+    while run.stop().is_none() {
+        run.step();
+        if run.simulation().scene().steps() % 50 == 0 {
+            let frame = run.frame();
+            log.write_frame(&frame).unwrap();
+            last = Some(frame);
+        }
+    }
+    log.finish(&run.summary(0.0, false)).unwrap();
+    let read = read_back(&path);
+    for (topic, schema, _, message) in &read.messages {
+        conforms(message, &read.schemas[schema], topic).unwrap();
+    }
+    // The frame is the simulator's state: three fingers of three links each ending at the
+    // fingertip, at least two touching the bar and pushing into it, each contact's force
+    // angle that of its own force, and the servo's commanded forces.
+    let frame = last.unwrap();
+    // Simulated time counts f32 steps of 1 ms: 0.25 s within a microsecond.
+    assert!(
+        frame.time_ns.abs_diff(250_000_000) < 1_000,
+        "{}",
+        frame.time_ns
+    );
+    assert_eq!(frame.fingers.len(), 3);
+    let scene = run.simulation().scene();
+    let pose = scene.bar_pose();
+    assert_eq!(frame.bar.position_m[0], f64::from(pose.position.x));
+    assert_eq!(frame.bar.cross_section_m.len(), 6);
+    for (f, finger) in frame.fingers.iter().enumerate() {
+        assert_eq!(finger.links.len(), 3);
+        let tip = scene.tip_position(f);
+        let end = finger.links[2].end_m;
+        assert!((end[0] - f64::from(tip.x)).abs() < 1e-6, "finger {f}");
+        assert!(finger.commanded.cartesian_n.iter().any(|c| *c != 0.0));
+        assert_eq!(finger.joints.torques_nm.len(), 3);
+        if let Some(c) = &finger.contact {
+            assert!(c.normal_force_n > 0.0, "finger {f}: {c:?}");
+            assert!((c.friction_angle_rad - 0.5f64.atan()).abs() < 1e-6);
+            // The force angle is the force's own: tan = T / N.
+            let ratio = c.tangential_force_n / c.normal_force_n;
+            assert!((c.force_angle_rad.tan() - ratio).abs() < 1e-4, "finger {f}");
+        }
+    }
+    assert!(frame.fingers.iter().filter(|f| f.contact.is_some()).count() >= 2);
+}
