@@ -399,7 +399,7 @@ fn frames_of_a_simulated_run_conform_to_the_schemas_and_match_its_ground_truth()
     let mut last = None;
     while run.stop().is_none() {
         run.step();
-        if run.simulation().scene().steps() % 50 == 0 {
+        if run.simulation().scene().steps().is_multiple_of(50) {
             let frame = run.frame();
             log.write_frame(&frame).unwrap();
             last = Some(frame);
