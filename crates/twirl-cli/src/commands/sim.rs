@@ -297,10 +297,9 @@ fn progress_bar(args: &SimArgs, target: usize) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(target as u64);
-    let style =
-        ProgressStyle::with_template("{spinner} regrasps {pos}/{len} [{bar:24}] {msg} ({elapsed})")
-            .map(|s| s.progress_chars("=> "))
-            .unwrap_or_else(|_| ProgressStyle::default_bar());
+    let style = ProgressStyle::with_template("{spinner} regrasps {pos}/{len} [{bar:16}] {msg}")
+        .map(|s| s.progress_chars("=> "))
+        .unwrap_or_else(|_| ProgressStyle::default_bar());
     bar.set_style(style);
     bar.enable_steady_tick(Duration::from_millis(200));
     bar
@@ -402,7 +401,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
             let wall = started.elapsed().as_secs_f64();
             bar.set_position(sim.regrasps() as u64);
             bar.set_message(format!(
-                "rotation {:.1} deg, {:.2} s simulated, {:.2}x real time",
+                "{:.1} deg, {:.1} s simulated, {:.1}x real time",
                 sim.rotation_deg(),
                 sim.time_s(),
                 if wall > 0.0 { sim.time_s() / wall } else { 0.0 }
