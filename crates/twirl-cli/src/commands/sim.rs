@@ -120,7 +120,8 @@ pub struct SimArgs {
     /// Servo rates of a known hand; --servo-rate and --tendon-rate override it
     #[arg(long, value_enum)]
     pub preset: Option<Preset>,
-    /// Drive the joints through the tendon model (tension dynamics, motor stiction)
+    /// Drive the joints through the tendon model (tension dynamics, motor stiction); refused
+    /// with a clear error until the simulator has the model
     #[arg(long)]
     pub tendons: bool,
     /// Read the configuration from this TOML file (`twirl config` prints the defaults,
