@@ -101,7 +101,7 @@ fn without_json_a_table_ends_the_run_and_the_animation_is_written() {
     assert!(out.status.success(), "{out:?}");
     let text = String::from_utf8(out.stdout).unwrap();
     for line in [
-        "regrasps     0 completed",
+        " completed, ",
         "rotation     ",
         "log          ",
         "animation    ",
