@@ -23,7 +23,7 @@ use twirl_cli::run::{Run, RunError, paper_rates_hz};
 use twirl_sim::{BarShape, Mode, SimConfig};
 
 use crate::error::CliError;
-use crate::figures::{check, print_stdout};
+use crate::figures::{check, friction, print_stdout};
 
 /// `--mode`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -180,28 +180,13 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
     if let Some(shape) = args.shape {
         config.sim.bar.shape = shape.shape();
     }
+    for mu in &args.mu {
+        friction("--mu", *mu)?;
+    }
     match args.mu.as_slice() {
         [] => {}
-        [mu] => {
-            check(
-                "--mu",
-                mu,
-                mu.is_finite() && *mu >= 0.0,
-                "must be finite and >= 0",
-            )?;
-            config.sim.hand.friction = [*mu; 3];
-        }
-        [a, b, c] => {
-            for mu in [a, b, c] {
-                check(
-                    "--mu",
-                    mu,
-                    mu.is_finite() && *mu >= 0.0,
-                    "must be finite and >= 0",
-                )?;
-            }
-            config.sim.hand.friction = [*a, *b, *c];
-        }
+        [mu] => config.sim.hand.friction = [*mu; 3],
+        [a, b, c] => config.sim.hand.friction = [*a, *b, *c],
         more => {
             let given: Vec<String> = more.iter().map(f32::to_string).collect();
             return Err(CliError::BadInput(format!(
@@ -527,7 +512,10 @@ mod tests {
     #[test]
     fn bad_values_name_the_flag_and_value() {
         for (args, says) in [
-            (&["--mu=-1"][..], "--mu = -1: must be finite and >= 0"),
+            (
+                &["--mu=-1"][..],
+                "--mu = -1: the friction coefficient must be finite and >= 0",
+            ),
             (&["--mu", "1,2"], "--mu = 1,2: give one value, or three"),
             (&["--regrasps", "0"], "--regrasps = 0: must be >= 1"),
             (
