@@ -155,6 +155,10 @@ pub struct HandConfig {
     /// armature). It bounds how fast explicit servo damping may act on the
     /// light distal link.
     pub joint_armature_kgm2: f32,
+    /// The tendon model (tension servo, tendons, motors with stiction)
+    /// between the controller and the joints; `None` (the default): the
+    /// controller's torques reach the joints directly.
+    pub tendons: Option<crate::tendon_config::TendonConfig>,
 }
 
 impl Default for HandConfig {
@@ -173,6 +177,7 @@ impl Default for HandConfig {
             link_mass_kg: [0.03, 0.02, 0.01],
             joint_damping_nms: 1e-3,
             joint_armature_kgm2: 1e-5,
+            tendons: None,
         }
     }
 }
@@ -269,6 +274,9 @@ impl SimConfig {
         }
         non_negative("hand.joint_damping_nms", h.joint_damping_nms)?;
         non_negative("hand.joint_armature_kgm2", h.joint_armature_kgm2)?;
+        if let Some(tendons) = &h.tendons {
+            tendons.validate()?;
+        }
         if let Some(contacts) = &h.contacts {
             for (i, c) in contacts.iter().enumerate() {
                 if c.face >= section.face_count() {

@@ -16,6 +16,9 @@ pub mod rng;
 pub mod scene;
 pub mod sensors;
 pub mod simulation;
+pub mod tendon_config;
+pub mod tendon_drive;
+pub mod tendon_motor;
 pub mod twirl_controller;
 
 pub use bar_section::{BarSection, BarShape};
@@ -32,4 +35,7 @@ pub use observe::{CapsulePose, FingerShape};
 pub use scene::{BarPose, Scene};
 pub use sensors::JointSensors;
 pub use simulation::{HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary};
+pub use tendon_config::TendonConfig;
+pub use tendon_drive::Tendons;
+pub use tendon_motor::{FingerMotors, MotorMotion, MotorTendonParams};
 pub use twirl_controller::{TwirlController, WristGains};

@@ -384,6 +384,7 @@ impl Scene {
         JointSensors {
             angles: q,
             velocities: qd,
+            tendon_tensions_n: None,
         }
     }
 
@@ -407,6 +408,7 @@ mod tests {
             let JointSensors {
                 angles: q,
                 velocities: qd,
+                ..
             } = scene.joint_sensors();
             for f in 0..3 {
                 let q0 = scene.setup.initial_joint_angles[f];
@@ -450,6 +452,7 @@ mod tests {
         let JointSensors {
             angles: q,
             velocities: qd,
+            ..
         } = scene.joint_sensors();
         // A positive torque on joint 3 speeds joint 3 positively; the
         // reaction on link 2 turns joint 2 the other way.

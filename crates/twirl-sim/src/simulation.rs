@@ -2,8 +2,10 @@
 //! step, and the ground-truth record of what the bar did.
 //!
 //! The controller ([`HandController`]) sees only [`JointSensors`] and its
-//! own clock; it reports where it is in its gait ([`Progress`]) so that the
-//! record can be cut per regrasp. Everything in [`RegraspRecord`] and
+//! own clock; with `hand.tendons` on, its torques reach the joints through
+//! the tendon model ([`Tendons`], a pass-through when off). It reports
+//! where it is in its gait ([`Progress`]) so that the record can be cut per
+//! regrasp. Everything in [`RegraspRecord`] and
 //! [`Summary`] is ground truth, measured for the summary and the tests.
 //!
 //! Per regrasp: the bar's rotation about its long axis; the rotation of the
@@ -27,6 +29,7 @@ use crate::contact_truth::FingerContact;
 use crate::failure::{Failure, FailureLimits, FailureMonitor};
 use crate::scene::Scene;
 use crate::sensors::JointSensors;
+use crate::tendon_drive::Tendons;
 
 /// Slide below which no finger counts as having slipped in a phase, m.
 pub const SLIP_THRESHOLD_M: f32 = 5e-4;
@@ -151,7 +154,7 @@ struct Open {
 /// The closed loop.
 pub struct Simulation<C> {
     scene: Scene,
-    controller: C,
+    controller: Tendons<C>,
     tracker: BarTracker,
     monitor: FailureMonitor,
     period_steps: u64,
@@ -169,6 +172,7 @@ impl<C: HandController> Simulation<C> {
         limits: FailureLimits,
     ) -> Result<Self, ConfigError> {
         let scene = Scene::new(config)?;
+        let controller = Tendons::new(controller, config.hand.tendons.as_ref())?;
         let period = controller.period_s();
         if !(period.is_finite() && period > 0.0) {
             return Err(ConfigError::new(
@@ -208,6 +212,11 @@ impl<C: HandController> Simulation<C> {
 
     /// The controller.
     pub fn controller(&self) -> &C {
+        self.controller.inner()
+    }
+
+    /// The tendon layer around the controller (a pass-through when off).
+    pub fn tendons(&self) -> &Tendons<C> {
         &self.controller
     }
 

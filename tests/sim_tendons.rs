@@ -1,0 +1,190 @@
+//! The tendon model in the loop (`hand.tendons`): the pinch still holds
+//! the bar through tendons, tensions stay at or above the minimum, the
+//! delivered torque tracks the request, motor stiction shows at low gain,
+//! and a request beyond the maximum tension is the tendon layer's error.
+
+use twirl_servo::tendon::TendonError;
+use twirl_sim::{
+    BarTracker, FailureLimits, FailureMode, HandController, JointSensors, Mode, MotorMotion,
+    PinchGains, PinchHold, Scene, SimConfig, Simulation, TendonConfig, Tendons,
+};
+
+fn with_tendons(mode: Mode, tendons: TendonConfig) -> SimConfig {
+    let mut config = SimConfig::for_mode(mode);
+    config.hand.tendons = Some(tendons);
+    config
+}
+
+fn pinch(config: &SimConfig) -> PinchHold {
+    let scene = Scene::new(config).unwrap();
+    PinchHold::new(scene.setup(), config.hand.layout, PinchGains::default())
+}
+
+/// The largest |delivered - desired| joint torque, N m.
+fn tracking_error(t: &Tendons<impl HandController>) -> f32 {
+    let (d, a) = (t.desired_torques().unwrap(), t.delivered_torques().unwrap());
+    (0..3)
+        .flat_map(|f| (0..3).map(move |j| (f, j)))
+        .map(|(f, j)| (d[f][j] - a[f][j]).abs())
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn the_pinch_holds_the_bar_through_the_tendons() {
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let tendons = TendonConfig::default();
+        let config = with_tendons(mode, tendons.clone());
+        let mut sim = Simulation::new(&config, pinch(&config), FailureLimits::default()).unwrap();
+        assert!(sim.tendons().is_on());
+        let mut tracker = BarTracker::new(&sim.scene().bar_pose());
+        let (mut least_n, mut worst_nm, mut peak_nm) = (f32::INFINITY, 0.0f32, 0.0f32);
+        for step in 0..500 {
+            sim.step();
+            tracker.update(&sim.scene().bar_pose());
+            let t = sim.tendons();
+            least_n = t
+                .tensions()
+                .unwrap()
+                .iter()
+                .flatten()
+                .fold(least_n, |a, &b| a.min(b));
+            let desired = t.desired_torques().unwrap();
+            peak_nm = desired
+                .iter()
+                .flatten()
+                .fold(peak_nm, |a, &b| a.max(b.abs()));
+            // Settled: 50 ms is five open-loop tension time constants.
+            if step >= 50 {
+                worst_nm = worst_nm.max(tracking_error(t));
+            }
+        }
+        eprintln!(
+            "{mode}: least tension {least_n} N, tracking error {worst_nm} N m \
+             (dead band {} N m, peak request {peak_nm} N m)",
+            tendons.torque_dead_band_nm()
+        );
+        assert_eq!(sim.failure(), None, "{mode}");
+        assert!(least_n >= tendons.min_tension_n, "{mode}: {least_n} N");
+        assert!(
+            worst_nm <= tendons.torque_dead_band_nm(),
+            "{mode}: {worst_nm} N m"
+        );
+        assert!(
+            tracker.max_translation() < 2e-4,
+            "{mode}: moved {} mm",
+            tracker.max_translation() * 1e3
+        );
+        assert!(
+            tracker.rotation().to_degrees().abs() < 0.2,
+            "{mode}: turned {} deg",
+            tracker.rotation().to_degrees()
+        );
+        let gains = PinchGains::default();
+        for (f, c) in sim.scene().contacts().iter().enumerate() {
+            assert!(c.touching, "{mode} finger {f}");
+            let commanded = gains.normal_force[f];
+            assert!(
+                (c.normal_force - commanded).abs() < 0.05 * commanded,
+                "{mode} finger {f}: {} N for {commanded} N",
+                c.normal_force
+            );
+        }
+    }
+}
+
+/// Asks for the same joint torques every tick.
+struct Constant([[f32; 3]; 3]);
+
+impl HandController for Constant {
+    fn period_s(&self) -> f32 {
+        1e-3
+    }
+
+    fn update(&mut self, _: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+        // The tension sensors are there for the controller to read.
+        assert!(sensors.tendon_tensions_n.is_some());
+        Ok(self.0)
+    }
+}
+
+/// Finger 0 in the air (5 mm off the bar) asked for `request` N m at its
+/// distal joint for 100 ms: how far the joint turned, rad, and the run.
+fn free_finger(kp: f32, request: f32) -> (f32, Simulation<Constant>) {
+    let mut config = with_tendons(
+        Mode::Planar,
+        TendonConfig {
+            kp,
+            ..TendonConfig::default()
+        },
+    );
+    config.hand.placement_offset_m = [[0.0, -0.005, 0.0], [0.0, 0.005, 0.0], [0.0, 0.005, 0.0]];
+    let mut torques = [[0.0; 3]; 3];
+    torques[0][2] = request;
+    let mut sim = Simulation::new(&config, Constant(torques), FailureLimits::default()).unwrap();
+    let q0 = sim.scene().joint_sensors().angles[0][2];
+    sim.run(0.1, usize::MAX);
+    let q = sim.scene().joint_sensors().angles[0][2];
+    (q - q0, sim)
+}
+
+#[test]
+fn stiction_holds_a_small_request_at_low_gain_and_high_gain_overcomes_it() {
+    // 1 mN m at joint 3 moves tendons 2 and 3 by about 0.1 N: inside the
+    // open-loop dead band tau_s / r_c = 0.5 N, outside the high-gain one
+    // tau_s / (r_c (1 + kp)) = 0.045 N. The delivered torque is within
+    // the dead band of the request.
+    let request = 1e-3;
+    let (turned, sim) = free_finger(0.0, request);
+    let t = sim.tendons();
+    assert_eq!(
+        t.motor_motion().unwrap()[0],
+        [MotorMotion::Stuck; 4],
+        "low gain: every motor stuck"
+    );
+    let delivered = t.delivered_torques().unwrap()[0][2];
+    assert!(delivered.abs() < 1e-6, "low gain delivered {delivered} N m");
+    assert!(
+        turned.abs() < 1e-5,
+        "low gain: the joint turned {turned} rad"
+    );
+
+    let (turned, sim) = free_finger(TendonConfig::default().kp, request);
+    let delivered = sim.tendons().delivered_torques().unwrap()[0][2];
+    eprintln!("high gain: turned {turned} rad, delivered {delivered} N m");
+    assert!(
+        turned > 1e-2,
+        "high gain: the joint turned only {turned} rad"
+    );
+    assert!(
+        (delivered - request).abs() < TendonConfig::default().torque_dead_band_nm(),
+        "high gain delivered {delivered} N m"
+    );
+}
+
+#[test]
+fn a_request_beyond_the_maximum_tension_is_the_layers_error() {
+    // 0.5 N m at joint 3 needs T2 - T3 = 100 N, past the 60 N maximum.
+    let (_, sim) = free_finger(TendonConfig::default().kp, 0.5);
+    let failure = sim.failure().expect("the run stops");
+    assert_eq!(failure.mode, FailureMode::Diverged);
+    assert!(failure.detail.contains("exceeds max_n = 60 N"), "{failure}");
+    assert!(matches!(
+        sim.tendons().last_error(),
+        Some(TendonError::TensionAboveMax { max_n: 60.0, .. })
+    ));
+}
+
+#[test]
+fn the_model_is_off_by_default_and_its_config_is_checked() {
+    let config = SimConfig::default();
+    assert_eq!(config.hand.tendons, None);
+    let sim = Simulation::new(&config, pinch(&config), FailureLimits::default()).unwrap();
+    assert!(!sim.tendons().is_on());
+    assert_eq!(sim.tendons().tensions(), None);
+    let mut bad = with_tendons(Mode::Planar, TendonConfig::default());
+    if let Some(t) = bad.hand.tendons.as_mut() {
+        t.max_tension_n = 0.5;
+    }
+    let e = Scene::new(&bad).err().expect("refused");
+    assert_eq!(e.field, "hand.tendons.max_tension_n");
+}
