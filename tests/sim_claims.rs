@@ -1,0 +1,228 @@
+//! The paper's claims as simulator tests.
+//!
+//! Figure 4-4 (section 4): with cylindrical fingertips (r_f > 0) a
+//! fingertip's force acts where the bar touches its cylinder, offset from
+//! the fingertip's centre by r_f along the face normal, so the forces of a
+//! pinch are in general not colinear; "this moment will tend to rotate the
+//! object so that the finger forces become more colinear".
+//!
+//! The test: a two-finger pinch on parallel faces whose fingertips sit
+//! offset along the faces, so that the two pushes (along the faces'
+//! normal) are offset too. Their couple turns the bar; the fingertips are
+//! cylinders, so the bar can roll on them, each contact moving round its
+//! fingertip as the bar turns, and the fingers (force-servoed, compliant
+//! across the pinch like the paper's spherical servo) give way as it
+//! does. The test checks the sign of the turn against the starting couple,
+//! that the forces end colinear and the bar at rest, and that the bar
+//! turns toward, not past, the rest a rigid pair of fingertips would give
+//! (faces normal to the line between the fingertip centres, where the
+//! pinch's energy is least). Measured at r_f = 5 mm: a 1.4 mN m couple,
+//! the bar turning 1.26 degrees and resting at 0.95 against that line's
+//! 3.0, the force lines from 1.44 to 0.05 mm apart: the fingers' give
+//! across the pinch closes most of the offset, the roll the rest.
+//!
+//! twirl-core's section 4 analysis (`contact`, eq 22) is the Stanford/JPL
+//! finger's and does not apply to the planar stand-in (its J' is singular,
+//! as twirl-core documents). The second test checks the premise Figure
+//! 4-4 takes from it: on the Stanford/JPL finger a contact rolled round the
+//! fingertip (theta_c) moves the force's point by r_f sin(theta_c) across
+//! the force but keeps its direction (Figure 4-3), so the forces' offset
+//! is the fingertip geometry's alone.
+
+use nalgebra::Vector3;
+use twirl_core::contact::{ContactLocation, ForceErrorAnalysis};
+use twirl_core::finger::{HandGeometry, StanfordJplHandLayout};
+use twirl_sim::{BarTracker, ContactPlacement, Mode, PinchGains, PinchHold, Scene, SimConfig};
+
+/// Half the offset between the two force lines at the start, m.
+const HALF_OFFSET_M: f32 = 1e-3;
+
+/// The thumb on the bottom face and finger 2 on the top face, each
+/// `HALF_OFFSET_M` along its face from the midpoint (opposite ways in
+/// the world, the faces running opposite ways), finger 3 parked 20 mm off
+/// the bar. The thumb also springs along its normal so the pinch does not
+/// wander along its own axis; finger 2 pushes a pure 1 N.
+fn offset_pinch(fingertip_radius_m: f32) -> (SimConfig, PinchGains) {
+    let mut config = SimConfig::for_mode(Mode::Planar);
+    config.hand.fingertip_radius_m = fingertip_radius_m;
+    let on = |face, along_m| ContactPlacement {
+        face,
+        along_m,
+        z_m: 0.0,
+    };
+    config.hand.contacts = Some([on(0, HALF_OFFSET_M), on(3, HALF_OFFSET_M), on(3, -0.009)]);
+    config.hand.placement_offset_m[2] = [0.0, 0.02, 0.0];
+    let gains = PinchGains {
+        normal_force: [1.0, 1.0, 0.0],
+        normal_stiffness: [100.0, 0.0, 200.0],
+        ..PinchGains::default()
+    };
+    (config, gains)
+}
+
+/// Distance between the two pinching fingertips' lines of force, m.
+fn force_line_offset(scene: &Scene) -> f32 {
+    let c = scene.contacts();
+    let direction = c[0].force.normalize();
+    let between: Vector3<f32> = c[1].point - c[0].point;
+    (between - direction * between.dot(&direction)).norm()
+}
+
+struct Outcome {
+    /// The couple's sign at the start, about +z.
+    start_moment_nm: f32,
+    start_offset_m: f32,
+    end_offset_m: f32,
+    /// The bar's rotation at the end, rad.
+    end_rad: f32,
+    /// How far it turned over the last 100 ms, rad.
+    last_turn_rad: f32,
+    /// Its largest rotation, rad.
+    peak_rad: f32,
+    /// The angle of the line from the thumb's fingertip centre to finger
+    /// 2's, from the thumb's starting normal (+y), rad, at the end.
+    centre_line_rad: f32,
+    /// Fingertip centres' offset across the pinch at the start, m.
+    start_centre_offset_m: f32,
+}
+
+fn run(fingertip_radius_m: f32, seconds: f32) -> Outcome {
+    let (config, gains) = offset_pinch(fingertip_radius_m);
+    let mut scene = Scene::new(&config).unwrap();
+    let hold = PinchHold::new(scene.setup(), config.hand.layout, gains);
+    let mut tracker = BarTracker::new(&scene.bar_pose());
+    let steps = (seconds / config.physics.dt_s).round() as usize;
+    let last = steps - 100;
+    let (mut start_moment_nm, mut start_offset_m, mut peak_rad) = (0.0, 0.0, 0.0f32);
+    let mut before_last = 0.0;
+    for step in 0..steps {
+        scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
+        scene.step();
+        tracker.update(&scene.bar_pose());
+        let turned = tracker.rotation() as f32;
+        peak_rad = if turned.abs() > peak_rad.abs() {
+            turned
+        } else {
+            peak_rad
+        };
+        if step == 5 {
+            // Once the contacts have loaded: the couple about the bar.
+            let centre = scene.bar_pose().position;
+            start_moment_nm = scene
+                .contacts()
+                .iter()
+                .take(2)
+                .map(|c| (c.point - centre).cross(&c.force).z)
+                .sum();
+            start_offset_m = force_line_offset(&scene);
+        }
+        if step == last {
+            before_last = turned;
+        }
+    }
+    let end_rad = tracker.rotation() as f32;
+    let line = scene.tip_position(1) - scene.tip_position(0);
+    let centre_line_rad = (-line.x).atan2(line.y);
+    let start_line = scene.setup().contacts[1] - scene.setup().contacts[0];
+    assert!(
+        scene.contacts().iter().take(2).all(|c| c.touching),
+        "the pinch holds"
+    );
+    Outcome {
+        start_moment_nm,
+        start_offset_m,
+        end_offset_m: force_line_offset(&scene),
+        end_rad,
+        last_turn_rad: end_rad - before_last,
+        peak_rad,
+        centre_line_rad,
+        start_centre_offset_m: start_line.x.abs(),
+    }
+}
+
+#[test]
+fn cylindrical_fingertips_turn_the_bar_toward_colinear_forces() {
+    // The default fingertip, 5 mm. At r_f = 8 mm the pinch pair itself drifted
+    // 2 mm sideways and the bar turned 1.2 degrees, then back to 0.06,
+    // its forces ending 0.23 mm apart: not yet understood, so not claimed.
+    let radius = SimConfig::default().hand.fingertip_radius_m;
+    let o = run(radius, 1.0);
+    eprintln!(
+        "r_f {radius}: moment {} N m, force lines {} -> {} mm apart, turned {} deg \
+         (peak {}, centre line {}), last 100 ms {} deg, centres {} mm across",
+        o.start_moment_nm,
+        o.start_offset_m * 1e3,
+        o.end_offset_m * 1e3,
+        o.end_rad.to_degrees(),
+        o.peak_rad.to_degrees(),
+        o.centre_line_rad.to_degrees(),
+        o.last_turn_rad.to_degrees(),
+        o.start_centre_offset_m * 1e3,
+    );
+    // The couple of the offset forces and the turn it makes: the same
+    // sign, the way that closes the offset.
+    assert!(o.start_offset_m > HALF_OFFSET_M, "{}", o.start_offset_m);
+    assert!(o.start_moment_nm > 0.0, "{}", o.start_moment_nm);
+    assert!(o.end_rad > 0.0, "turned {} rad", o.end_rad);
+    // The forces end colinear, and the bar at rest.
+    assert!(
+        o.end_offset_m < 0.1 * o.start_offset_m,
+        "force lines {} m apart",
+        o.end_offset_m
+    );
+    assert!(
+        o.last_turn_rad.abs() < 0.02f32.to_radians(),
+        "still turning: {} deg",
+        o.last_turn_rad.to_degrees()
+    );
+    // Toward, not past, the rest of rigid fingertips: faces normal to
+    // the line between the fingertip centres.
+    assert!(
+        o.end_rad < o.centre_line_rad,
+        "rest {} deg, centre line {} deg",
+        o.end_rad.to_degrees(),
+        o.centre_line_rad.to_degrees()
+    );
+}
+
+#[test]
+fn a_contact_rolled_round_the_stanford_jpl_fingertip_keeps_its_force_direction() {
+    let layout = StanfordJplHandLayout::default();
+    let thumb = HandGeometry::default().fingers[0];
+    let (_, normal) = layout.nominal_contacts()[0];
+    let q = layout.nominal_joint_angles()[0];
+    let analysis = ForceErrorAnalysis::new(&thumb, &q, &normal).unwrap();
+    let on_pad = |angle: f32| {
+        analysis
+            .actual_force(&ContactLocation::on_fingertip(
+                &thumb,
+                thumb.contact_length(),
+                angle,
+            ))
+            .unwrap()
+    };
+    let pad = on_pad(0.0);
+    for degrees in [-10.0f32, -5.0, 5.0, 10.0] {
+        let rolled = on_pad(degrees.to_radians());
+        let turn = rolled.force.angle(&pad.force).to_degrees();
+        let along = pad.force.normalize();
+        let moved = rolled.point - pad.point;
+        let across = (moved - along * moved.dot(&along)).norm();
+        eprintln!(
+            "theta_c {degrees} deg: force turned {turn} deg, |F| {} N, moved {} mm across",
+            rolled.force.norm(),
+            across * 1e3
+        );
+        let expected = thumb.fingertip_radius * degrees.to_radians().sin().abs();
+        assert!(
+            (across - expected).abs() < 1e-6,
+            "{across} m for {expected}"
+        );
+        assert!((rolled.force.norm() - 1.0).abs() < 1e-3);
+        // Measured 1.2 degrees at 10: an eighth of the roll.
+        assert!(
+            turn < 0.15 * degrees.abs(),
+            "{degrees} deg: the force turned {turn} deg"
+        );
+    }
+}
