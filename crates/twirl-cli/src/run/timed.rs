@@ -97,10 +97,7 @@ mod tests {
     #[test]
     fn jitter_is_the_interval_less_the_period_and_fast_ticks_do_not_overrun() {
         let mut c = Timed::new(Fixed(0.03));
-        let sensors = JointSensors {
-            angles: [[0.0; 3]; 3],
-            velocities: [[0.0; 3]; 3],
-        };
+        let sensors = JointSensors::default();
         assert_eq!(c.update(0.0, &sensors), Ok([[1.0; 3]; 3]));
         assert_eq!(c.timing().jitter_s, 0.0);
         c.update(0.031, &sensors).unwrap();
