@@ -1,0 +1,190 @@
+//! Simulator speed at the fixed 1 ms step, reported by criterion as steps
+//! per second (throughput in elements/s: one element is one step; the
+//! real-time factor is that number / 1000).
+//!
+//! - `physics step`: `Scene::step` (rapier's pipeline and the joint
+//!   torques) on the default planar and 3D scenes while the
+//!   Jacobian-transpose pinch holds the bar, with the pinch's torques
+//!   (under 1 % of a step).
+//! - `full loop step`: `Simulation::step` with the same pinch as
+//!   controller: joint sensors, controller, physics, bar tracker, contact
+//!   ground truth, regrasp record and failure monitor.
+//! - `twirl, first second`: the full loop with twirl-servo's force servo
+//!   and gait over the first 1,000 steps of the default twirl (lift,
+//!   travel and landing), from a freshly built scene each sample; a run
+//!   that fails before 1,000 steps (3D, at the time of writing, after
+//!   about 560) is timed per step it took.
+//!
+//! The pinch scenes are settled for 200 steps first: a loaded grasp is the
+//! steady state, and the pinch benches assert that the hold did not fail,
+//! so that no figure comes from steps a failed run skipped.
+//!
+//! Time is this thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`) on Unix,
+//! wall time elsewhere: the 2-core
+//! machines these run on are shared, and at a load average of 13 wall
+//! time measured a quarter of the simulator's speed. CPU time still
+//! carries the slowdown of caches shared with other work.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use twirl::servo::force_servo::ServoConfig;
+use twirl::servo::gait::GaitConfig;
+use twirl::sim::{
+    FailureLimits, Mode, PinchGains, PinchHold, Scene, SimConfig, Simulation, TwirlController,
+    WristGains,
+};
+
+const SETTLE_STEPS: usize = 200;
+const TWIRL_STEPS: u64 = 1000;
+
+/// A clock of this thread's CPU time, or of wall time where the system
+/// does not report it.
+#[derive(Clone, Copy)]
+enum Clock {
+    ThreadCpu,
+    Wall(Instant),
+}
+
+impl Clock {
+    fn new() -> Self {
+        if thread_cpu().is_some() {
+            Clock::ThreadCpu
+        } else {
+            Clock::Wall(Instant::now())
+        }
+    }
+
+    fn now(self) -> Duration {
+        match self {
+            Clock::ThreadCpu => thread_cpu().unwrap_or_default(),
+            Clock::Wall(origin) => origin.elapsed(),
+        }
+    }
+}
+
+/// Time this thread has run on a CPU.
+#[cfg(unix)]
+fn thread_cpu() -> Option<Duration> {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid timespec for the call to write.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    let (Ok(s), Ok(ns)) = (u64::try_from(ts.tv_sec), u32::try_from(ts.tv_nsec)) else {
+        return None;
+    };
+    (rc == 0).then(|| Duration::new(s, ns))
+}
+
+#[cfg(not(unix))]
+fn thread_cpu() -> Option<Duration> {
+    None
+}
+
+fn pinch(scene: &Scene, config: &SimConfig) -> PinchHold {
+    PinchHold::new(scene.setup(), config.hand.layout, PinchGains::default())
+}
+
+fn physics_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("physics step");
+    let clock = Clock::new();
+    group.throughput(Throughput::Elements(1));
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let config = SimConfig::for_mode(mode);
+        let mut scene = Scene::new(&config).expect("default scene");
+        let hold = pinch(&scene, &config);
+        let start = scene.bar_pose().position;
+        for _ in 0..SETTLE_STEPS {
+            scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
+            scene.step();
+        }
+        group.bench_function(mode.to_string(), |b| {
+            b.iter_custom(|iters| {
+                let start = clock.now();
+                for _ in 0..iters {
+                    scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
+                    scene.step();
+                }
+                clock.now() - start
+            })
+        });
+        let moved = (scene.bar_pose().position - start).norm();
+        assert!(moved < 1e-3, "{mode}: the bar left the grasp");
+    }
+    group.finish();
+}
+
+fn full_loop_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("full loop step");
+    let clock = Clock::new();
+    group.throughput(Throughput::Elements(1));
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let config = SimConfig::for_mode(mode);
+        let scene = Scene::new(&config).expect("default scene");
+        let hold = pinch(&scene, &config);
+        let mut sim =
+            Simulation::new(&config, hold, FailureLimits::default()).expect("default scene");
+        for _ in 0..SETTLE_STEPS {
+            sim.step();
+        }
+        group.bench_function(mode.to_string(), |b| {
+            b.iter_custom(|iters| {
+                let start = clock.now();
+                for _ in 0..iters {
+                    sim.step();
+                }
+                clock.now() - start
+            })
+        });
+        assert_eq!(sim.failure(), None, "{mode}");
+    }
+    group.finish();
+}
+
+fn twirl_first_second(c: &mut Criterion) {
+    let mut group = c.benchmark_group("twirl, first second");
+    let clock = Clock::new();
+    group.throughput(Throughput::Elements(TWIRL_STEPS));
+    group.sample_size(10);
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let config = SimConfig::for_mode(mode);
+        let build = || {
+            let scene = Scene::new(&config).expect("default scene");
+            let controller = TwirlController::new(
+                scene.setup(),
+                config.hand.layout,
+                ServoConfig::default(),
+                GaitConfig::default(),
+                1e-3,
+                WristGains::default(),
+            )
+            .expect("default controller");
+            Simulation::new(&config, controller, FailureLimits::default()).expect("default scene")
+        };
+        group.bench_function(mode.to_string(), |b| {
+            b.iter_custom(|iters| {
+                let mut timed = Duration::ZERO;
+                for _ in 0..iters {
+                    let mut sim = build();
+                    let start = clock.now();
+                    while sim.failure().is_none() && sim.scene().steps() < TWIRL_STEPS {
+                        sim.step();
+                    }
+                    let elapsed = clock.now() - start;
+                    black_box(sim.tracker().rotation());
+                    // A run that fails early is timed per step it took.
+                    let steps = sim.scene().steps().max(1);
+                    timed += elapsed.mul_f64(TWIRL_STEPS as f64 / steps as f64);
+                }
+                timed
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, physics_step, full_loop_step, twirl_first_second);
+criterion_main!(benches);
