@@ -197,8 +197,28 @@ pub struct PhysicsConfig {
     pub contact_frequency_hz: f32,
     /// Damping ratio of the contact constraint.
     pub contact_damping_ratio: f32,
-    /// Solver substeps per physics step.
+    /// Solver substeps per physics step (rapier's `num_solver_iterations`).
+    /// The multibody fingers' mass matrices are rebuilt every substep,
+    /// which makes this the step's main cost (see the README's speed
+    /// section).
     pub solver_iterations: usize,
+    /// Projected Gauss-Seidel sweeps inside each substep (rapier's
+    /// `num_internal_pgs_iterations`): cheaper convergence than substeps,
+    /// since the mass matrices are not rebuilt between sweeps.
+    pub pgs_iterations: usize,
+    /// Unbiased (stabilization) sweeps inside each substep (rapier's
+    /// `num_internal_stabilization_iterations`); 0 skips the pass.
+    pub stabilization_iterations: usize,
+    /// Distance within which rapier already makes (speculative) contacts,
+    /// m.
+    pub prediction_distance_m: f32,
+    /// Continuous collision detection substeps (rapier's
+    /// `max_ccd_substeps`); 0 turns CCD off. No body here is CCD-enabled,
+    /// but rapier still checks for fast bodies every step.
+    pub ccd_substeps: usize,
+    /// Whether rapier reuses a pair's contacts while its relative pose
+    /// moved less than its recycle distance, instead of recomputing them.
+    pub contact_recycling: bool,
     /// rapier's length scale, m: its tolerances (allowed penetration,
     /// prediction distance) scale with it. 1 cm suits a centimetre scene.
     pub length_unit_m: f32,
@@ -212,6 +232,12 @@ impl Default for PhysicsConfig {
             contact_frequency_hz: 300.0,
             contact_damping_ratio: 1.0,
             solver_iterations: 4,
+            pgs_iterations: 1,
+            stabilization_iterations: 1,
+            // rapier's default: 0.02 length units.
+            prediction_distance_m: 2e-4,
+            ccd_substeps: 1,
+            contact_recycling: true,
             length_unit_m: 0.01,
         }
     }
@@ -319,6 +345,10 @@ impl SimConfig {
                 "must be >= 1",
             ));
         }
+        if p.pgs_iterations == 0 {
+            return Err(ConfigError::new("physics.pgs_iterations", 0, "must be >= 1"));
+        }
+        non_negative("physics.prediction_distance_m", p.prediction_distance_m)?;
         positive("physics.length_unit_m", p.length_unit_m)?;
         Ok(section)
     }
@@ -380,6 +410,14 @@ mod tests {
             (
                 |c| c.physics.solver_iterations = 0,
                 "physics.solver_iterations = 0: must be >= 1",
+            ),
+            (
+                |c| c.physics.pgs_iterations = 0,
+                "physics.pgs_iterations = 0: must be >= 1",
+            ),
+            (
+                |c| c.physics.prediction_distance_m = -1e-3,
+                "physics.prediction_distance_m = -0.001: must be finite and >= 0",
             ),
             (
                 |c| c.hand.fingertip_radius_m = 0.0,

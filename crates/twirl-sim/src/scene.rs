@@ -89,6 +89,11 @@ fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
         contact_softness: softness,
         static_contact_softness: softness,
         num_solver_iterations: p.solver_iterations,
+        num_internal_pgs_iterations: p.pgs_iterations,
+        num_internal_stabilization_iterations: p.stabilization_iterations,
+        normalized_prediction_distance: p.prediction_distance_m / p.length_unit_m,
+        max_ccd_substeps: p.ccd_substeps,
+        contact_recycling: p.contact_recycling,
         length_unit: p.length_unit_m,
         ..IntegrationParameters::default()
     }
