@@ -115,12 +115,16 @@ pub struct Summary {
     pub sim_time_s: f64,
     /// Physics steps taken.
     pub steps: u64,
-    /// Wall time of the stepping, s.
+    /// Wall-clock time spent in [`Simulation::step`], s: the full loop
+    /// (joint sensors, controller, physics, bar tracker, contact ground
+    /// truth, record, failure monitor), not building the scene. Time the
+    /// machine gave to other work counts too.
     pub wall_time_s: f64,
 }
 
 impl Summary {
-    /// Physics steps per wall-clock second.
+    /// Full-loop steps per wall-clock second (see
+    /// [`Summary::wall_time_s`]).
     pub fn steps_per_s(&self) -> f64 {
         if self.wall_time_s > 0.0 {
             self.steps as f64 / self.wall_time_s
@@ -242,6 +246,12 @@ impl<C: HandController> Simulation<C> {
             return;
         }
         let started = Instant::now();
+        self.step_timed();
+        // Every path counts, the one that ends in a failure included.
+        self.wall_time_s += started.elapsed().as_secs_f64();
+    }
+
+    fn step_timed(&mut self) {
         let time = self.scene.time_s();
         if self.scene.steps().is_multiple_of(self.period_steps) {
             match self.controller.update(time, &self.scene.joint_sensors()) {
@@ -263,7 +273,6 @@ impl<C: HandController> Simulation<C> {
         self.failure = self
             .monitor
             .check(self.scene.time_s(), &pose, &contacts, &self.tracker);
-        self.wall_time_s += started.elapsed().as_secs_f64();
     }
 
     fn fail_diverged(&mut self, time_s: f64, detail: String) {
