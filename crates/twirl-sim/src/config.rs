@@ -346,7 +346,11 @@ impl SimConfig {
             ));
         }
         if p.pgs_iterations == 0 {
-            return Err(ConfigError::new("physics.pgs_iterations", 0, "must be >= 1"));
+            return Err(ConfigError::new(
+                "physics.pgs_iterations",
+                0,
+                "must be >= 1",
+            ));
         }
         non_negative("physics.prediction_distance_m", p.prediction_distance_m)?;
         positive("physics.length_unit_m", p.length_unit_m)?;

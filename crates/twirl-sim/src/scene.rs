@@ -407,6 +407,37 @@ mod tests {
     use super::*;
 
     #[test]
+    fn default_physics_keeps_rapiers_own_solver_and_contact_settings() {
+        // The speed settings' defaults are rapier's, bit for bit, so that
+        // naming them changed no run.
+        let ours = integration_parameters(&SimConfig::default());
+        let rapier = IntegrationParameters {
+            length_unit: ours.length_unit,
+            ..IntegrationParameters::default()
+        };
+        assert_eq!(
+            ours.num_internal_pgs_iterations,
+            rapier.num_internal_pgs_iterations
+        );
+        assert_eq!(
+            ours.num_internal_stabilization_iterations,
+            rapier.num_internal_stabilization_iterations
+        );
+        assert_eq!(ours.max_ccd_substeps, rapier.max_ccd_substeps);
+        assert_eq!(ours.contact_recycling, rapier.contact_recycling);
+        assert_eq!(
+            ours.prediction_distance().to_bits(),
+            rapier.prediction_distance().to_bits()
+        );
+        // A setting reaches rapier.
+        let mut config = SimConfig::default();
+        config.physics.ccd_substeps = 0;
+        config.physics.pgs_iterations = 3;
+        let p = integration_parameters(&config);
+        assert_eq!((p.max_ccd_substeps, p.num_internal_pgs_iterations), (0, 3));
+    }
+
+    #[test]
     fn rapier_chain_matches_core_kinematics_at_the_initial_posture() {
         for mode in [Mode::Planar, Mode::ThreeD] {
             let scene = Scene::new(&SimConfig::for_mode(mode)).unwrap();
