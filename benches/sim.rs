@@ -28,6 +28,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
+use criterion::measurement::WallTime;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use twirl::servo::force_servo::ServoConfig;
 use twirl::servo::gait::GaitConfig;
@@ -88,10 +89,26 @@ fn pinch(scene: &Scene, config: &SimConfig) -> PinchHold {
     PinchHold::new(scene.setup(), config.hand.layout, PinchGains::default())
 }
 
-fn physics_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("physics step");
-    let clock = Clock::new();
+/// A group of one-step benches (criterion's default measurement type;
+/// `iter_custom` hands it the CPU time).
+fn step_group<'a>(c: &'a mut Criterion, name: &str) -> criterion::BenchmarkGroup<'a, WallTime> {
+    let mut group = c.benchmark_group(name);
     group.throughput(Throughput::Elements(1));
+    group
+}
+
+/// `iters` calls of `step`, timed by `clock`.
+fn time_steps(clock: Clock, iters: u64, mut step: impl FnMut()) -> Duration {
+    let start = clock.now();
+    for _ in 0..iters {
+        step();
+    }
+    clock.now() - start
+}
+
+fn physics_step(c: &mut Criterion) {
+    let mut group = step_group(c, "physics step");
+    let clock = Clock::new();
     for mode in [Mode::Planar, Mode::ThreeD] {
         let config = SimConfig::for_mode(mode);
         let mut scene = Scene::new(&config).expect("default scene");
@@ -103,12 +120,10 @@ fn physics_step(c: &mut Criterion) {
         }
         group.bench_function(mode.to_string(), |b| {
             b.iter_custom(|iters| {
-                let start = clock.now();
-                for _ in 0..iters {
+                time_steps(clock, iters, || {
                     scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
                     scene.step();
-                }
-                clock.now() - start
+                })
             })
         });
         let moved = (scene.bar_pose().position - start).norm();
@@ -118,9 +133,8 @@ fn physics_step(c: &mut Criterion) {
 }
 
 fn full_loop_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("full loop step");
+    let mut group = step_group(c, "full loop step");
     let clock = Clock::new();
-    group.throughput(Throughput::Elements(1));
     for mode in [Mode::Planar, Mode::ThreeD] {
         let config = SimConfig::for_mode(mode);
         let scene = Scene::new(&config).expect("default scene");
@@ -131,13 +145,7 @@ fn full_loop_step(c: &mut Criterion) {
             sim.step();
         }
         group.bench_function(mode.to_string(), |b| {
-            b.iter_custom(|iters| {
-                let start = clock.now();
-                for _ in 0..iters {
-                    sim.step();
-                }
-                clock.now() - start
-            })
+            b.iter_custom(|iters| time_steps(clock, iters, || sim.step()))
         });
         assert_eq!(sim.failure(), None, "{mode}");
     }
