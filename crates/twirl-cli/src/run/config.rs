@@ -340,6 +340,26 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "Solver iterations per physics step (>= 1).",
     ),
     (
+        "sim.physics.pgs_iterations",
+        "Gauss-Seidel sweeps inside each solver iteration (>= 1).",
+    ),
+    (
+        "sim.physics.stabilization_iterations",
+        "Stabilization sweeps inside each solver iteration (0: none).",
+    ),
+    (
+        "sim.physics.prediction_distance_m",
+        "Distance within which contacts are already made, m.",
+    ),
+    (
+        "sim.physics.ccd_substeps",
+        "Continuous collision detection substeps (0: CCD off).",
+    ),
+    (
+        "sim.physics.contact_recycling",
+        "Whether contacts of pairs that barely moved are reused.",
+    ),
+    (
         "sim.physics.length_unit_m",
         "rapier's length scale, m: its tolerances scale with it.",
     ),
