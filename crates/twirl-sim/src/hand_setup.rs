@@ -2,12 +2,25 @@
 //! each fingertip first touches the bar, and the joint angles that put it
 //! there (inverse kinematics; an unreachable placement is a configuration
 //! error).
+//!
+//! The Stanford/JPL layout (3D mode's default) is twirl-core's
+//! [`AxialHandLayout`]: joint 1 of every finger parallel to the bar, the
+//! thumb from the bar's -z end on its axis, the two fingers from the +z end
+//! 6 mm off it, each fingertip cylinder lying along the bar (the reasoning
+//! is in twirl-core's docs of that type; `sector_tests` below check it
+//! through the gait's sectors). Its fingertips are posed by
+//! [`FingerGeometry::posture_along_joint_1`](twirl_core::finger::FingerGeometry::posture_along_joint_1),
+//! which lays the cylinder flat on the face; the contact's height along
+//! the bar follows from where on the face it sits, so a placement cannot
+//! also ask for a height (`z_m` and the offset's z must be 0). l_f is set
+//! from the bar's length, half of it plus 10 mm, so that joint 3 and the
+//! middle link stay beyond the bar's end.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use twirl_core::finger::{
-    ElbowBranch, HandGeometry, PlanarDimensions, PlanarHandLayout, StanfordJplDimensions,
-    StanfordJplHandLayout,
+    AxialHandLayout, ElbowBranch, HandGeometry, PlanarDimensions, PlanarHandLayout,
+    StanfordJplDimensions,
 };
 
 use crate::bar_section::BarSection;
@@ -19,9 +32,9 @@ use crate::rng::SplitMix64;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Elbow {
-    /// The layout's own choice: extended (bent back) for both. For
-    /// Stanford/JPL it is twirl-core's default hand; for the planar
-    /// stand-in it was measured: with flexed elbows the finger brought
+    /// The layout's own choice. Stanford/JPL: flexed, the pad toward joint
+    /// 1's axis and so toward the bar. The planar stand-in: extended
+    /// (bent back), measured: with flexed elbows the finger brought
     /// round hit the bar with its middle link during the gait's travel,
     /// and the first regrasp turned 16 degrees against 49 extended.
     #[default]
@@ -153,22 +166,27 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         }
         .hand()
         .map_err(|e| layout_error(&e))?,
-        HandLayoutKind::StanfordJpl => StanfordJplHandLayout {
-            dimensions: StanfordJplDimensions {
-                fingertip_radius: r_f,
-                ..StanfordJplDimensions::default()
-            },
-            bar_across_flats: across,
-            finger_spacing: h.finger_spacing_m,
-            ..StanfordJplHandLayout::default()
+        HandLayoutKind::StanfordJpl => {
+            let contact_length = 0.5 * config.bar.length_m + 0.01;
+            AxialHandLayout {
+                dimensions: StanfordJplDimensions {
+                    fingertip_radius: r_f,
+                    contact_length,
+                    distal_length: contact_length + 0.02,
+                    ..AxialHandLayout::default().dimensions
+                },
+                bar_across_flats: across,
+                finger_spacing: h.finger_spacing_m,
+                ..AxialHandLayout::default()
+            }
+            .hand()
+            .map_err(|e| layout_error(&e))?
         }
-        .hand()
-        .map_err(|e| layout_error(&e))?,
     };
 
-    let elbow = match h.elbow {
-        Elbow::Flexed => ElbowBranch::Flexed,
-        Elbow::Extended | Elbow::Auto => ElbowBranch::Extended,
+    let elbow = match (h.elbow, h.layout) {
+        (Elbow::Flexed, _) | (Elbow::Auto, HandLayoutKind::StanfordJpl) => ElbowBranch::Flexed,
+        (Elbow::Extended, _) | (Elbow::Auto, HandLayoutKind::Planar) => ElbowBranch::Extended,
     };
     let mut initial_joint_angles = [[0.0; 3]; 3];
     for i in 0..3 {
@@ -176,11 +194,7 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         // The servo's fingertip point is the fingertip's axis, r_f outside
         // the face.
         let tip = contacts[i] - normals[i] * r_f;
-        let q = match h.layout {
-            HandLayoutKind::Planar => finger.inverse_kinematics_planar(&tip, &normals[i], elbow),
-            HandLayoutKind::StanfordJpl => finger.inverse_kinematics_stanford_jpl(&tip, elbow),
-        }
-        .map_err(|e| {
+        let reach_error = |e: &dyn core::fmt::Display| {
             ConfigError::new(
                 field(i),
                 format!(
@@ -189,7 +203,27 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
                 ),
                 format!("finger {i} cannot reach it: {e}"),
             )
-        })?;
+        };
+        let q = match h.layout {
+            HandLayoutKind::Planar => finger
+                .inverse_kinematics_planar(&tip, &normals[i], elbow)
+                .map_err(|e| reach_error(&e))?,
+            HandLayoutKind::StanfordJpl => {
+                if tip.z != 0.0 {
+                    return Err(ConfigError::new(
+                        field(i),
+                        format!("z = {} m", tip.z),
+                        "the Stanford/JPL fingertip lies flat along the bar: its height \
+                         follows from where it sits on the face and must be given as 0",
+                    ));
+                }
+                let (q, flat_tip) = finger
+                    .posture_along_joint_1(&tip, elbow)
+                    .map_err(|e| reach_error(&e))?;
+                contacts[i] = flat_tip + normals[i] * r_f;
+                q
+            }
+        };
         initial_joint_angles[i] = q;
     }
     Ok(HandSetup {
@@ -264,5 +298,175 @@ mod tests {
         for i in 0..3 {
             assert!(((d.contacts[i] - a.contacts[i]).dot(&a.normals[i])).abs() < 1e-6);
         }
+    }
+}
+
+#[cfg(test)]
+mod sector_tests {
+    //! The 3D layout through the sectors the twirling gait sweeps: every
+    //! fingertip lies flat along the bar, within reach, with no link in the
+    //! bar or in another finger.
+
+    use nalgebra::Vector3;
+    use twirl_core::finger::{ElbowBranch, FingerGeometry};
+
+    use super::*;
+    use crate::config::Mode;
+    use crate::scene::LINK_RADIUS_M;
+
+    /// Half the width of each finger's sector about its centre, rad: 85
+    /// degrees, past the third planar spike's widest (167 degrees).
+    const HALF_SECTOR: f32 = 85.0 * core::f32::consts::PI / 180.0;
+    /// Two fingertips sharing a face sit 12 mm apart: 27 degrees round a
+    /// 25 mm circle.
+    const MIN_SEPARATION: f32 = 27.0 * core::f32::consts::PI / 180.0;
+
+    /// A link as a capsule: its two ends and radius.
+    type Capsule = (Vector3<f32>, Vector3<f32>, f32);
+
+    /// Closest distance between segments [a0, a1] and [b0, b1] (the
+    /// clamped closed form: Ericson, Real-Time Collision Detection 5.1.9).
+    fn segment_distance(
+        a0: &Vector3<f32>,
+        a1: &Vector3<f32>,
+        b0: &Vector3<f32>,
+        b1: &Vector3<f32>,
+    ) -> f32 {
+        let (d1, d2, r) = (a1 - a0, b1 - b0, a0 - b0);
+        let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
+        let (c, b) = (d1.dot(&r), d1.dot(&d2));
+        let denom = a * e - b * b;
+        let mut s = if denom > 1e-12 {
+            ((b * f - c * e) / denom).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let mut t = (b * s + f) / e;
+        if t < 0.0 {
+            t = 0.0;
+            s = (-c / a).clamp(0.0, 1.0);
+        } else if t > 1.0 {
+            t = 1.0;
+            s = ((b - c) / a).clamp(0.0, 1.0);
+        }
+        ((a0 + d1 * s) - (b0 + d2 * t)).norm()
+    }
+
+    /// Gap between two capsules, m.
+    fn gap((a0, a1, ra): &Capsule, (b0, b1, rb): &Capsule) -> f32 {
+        segment_distance(a0, a1, b0, b1) - ra - rb
+    }
+
+    /// The fingertip with its axis `radius` from the bar's axis at polar
+    /// angle `angle`, flat on the bar: joint angles, and the finger's three
+    /// links as capsules.
+    fn posed(finger: &FingerGeometry, radius: f32, angle: f32) -> ([f32; 3], [Capsule; 3]) {
+        let point = Vector3::new(angle.cos(), angle.sin(), 0.0) * radius;
+        let (q, _) = finger
+            .posture_along_joint_1(&point, ElbowBranch::Flexed)
+            .unwrap_or_else(|e| panic!("angle {} deg: {e}", angle.to_degrees()));
+        let k = finger.kinematics(&q).unwrap();
+        let [j1, j2, j3] = k.joint_positions;
+        let end = j3 + k.distal_direction * finger.distal_length;
+        (
+            q,
+            [
+                (j1, j2, LINK_RADIUS_M),
+                (j2, j3, LINK_RADIUS_M),
+                (j3, end, finger.fingertip_radius),
+            ],
+        )
+    }
+
+    /// Fingertip axis radii: on a face's middle (20 + 5 mm) and 8 mm along
+    /// it.
+    const RADII: [f32; 2] = [0.025, 0.026_25];
+
+    #[test]
+    fn every_fingertip_lies_flat_through_its_sector_clear_of_the_bar() {
+        let config = SimConfig::for_mode(Mode::ThreeD);
+        let section = config.validate_fields().unwrap();
+        let s = hand_setup(&config, &section).unwrap();
+        let half_length = 0.5 * config.bar.length_m;
+        let centres = AxialHandLayout::default().base_angles;
+        let mut max_height = 0.0_f32;
+        for (f, finger) in s.geometry.fingers.iter().enumerate() {
+            for step in -17..=17 {
+                let angle = centres[f] + HALF_SECTOR * step as f32 / 17.0;
+                for radius in RADII {
+                    let (q, links) = posed(finger, radius, angle);
+                    let k = finger.kinematics(&q).unwrap();
+                    // A line contact: the cylinder along the bar, its pad
+                    // within 30 degrees of facing the bar's axis.
+                    assert!(k.distal_direction.cross(&Vector3::z()).norm() < 1e-5);
+                    let inward = -Vector3::new(k.tip.x, k.tip.y, 0.0).normalize();
+                    assert!(k.pad_direction.dot(&inward) > 0.866, "finger {f}");
+                    // The contact stays near the bar's middle: it is 70 mm
+                    // long and only its height moves.
+                    max_height = max_height.max(k.tip.z.abs());
+                    assert!(k.tip.z.abs() < 0.005, "finger {f}: height {}", k.tip.z);
+                    // Knuckle and middle link beyond the bar's end (both
+                    // ends of each, so the whole link), with 2 mm to spare.
+                    for (a, b, r) in &links[..2] {
+                        for z in [a.z, b.z] {
+                            assert!(
+                                z * z.signum() - half_length - r > 0.002
+                                    && z.signum() == k.joint_positions[0].z.signum(),
+                                "finger {f} at {} deg: a link reaches z = {z}",
+                                angle.to_degrees()
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("largest contact height {:.2} mm", max_height * 1e3);
+    }
+
+    #[test]
+    fn fingers_keep_clear_of_each_other_in_any_order_the_gait_keeps() {
+        // The gait keeps the fingertips' cyclic order round the bar (finger
+        // 3, finger 2, thumb, counter-clockwise) and at least one finger
+        // spacing apart: check every such pair of postures in the sectors.
+        let config = SimConfig::for_mode(Mode::ThreeD);
+        let section = config.validate_fields().unwrap();
+        let s = hand_setup(&config, &section).unwrap();
+        let centres = AxialHandLayout::default().base_angles;
+        let angles = |f: usize| (-17..=17).map(move |k| centres[f] + HALF_SECTOR * k as f32 / 17.0);
+        let ccw = |from: f32, to: f32| (to - from).rem_euclid(core::f32::consts::TAU);
+        let mut closest = f32::MAX;
+        // (behind, ahead): ahead is counter-clockwise of behind.
+        for (behind, ahead) in [(2, 1), (1, 0), (0, 2)] {
+            for a in angles(behind) {
+                for b in angles(ahead) {
+                    let gap_ccw = ccw(a, b);
+                    // The third finger must fit between them the other way.
+                    if gap_ccw < MIN_SEPARATION
+                        || core::f32::consts::TAU - gap_ccw < 2.0 * MIN_SEPARATION
+                    {
+                        continue;
+                    }
+                    for ra in RADII {
+                        for rb in RADII {
+                            let (_, la) = posed(&s.geometry.fingers[behind], ra, a);
+                            let (_, lb) = posed(&s.geometry.fingers[ahead], rb, b);
+                            for x in &la {
+                                for y in &lb {
+                                    let g = gap(x, y);
+                                    closest = closest.min(g);
+                                    assert!(
+                                        g > 0.001,
+                                        "fingers {behind} at {:.0} and {ahead} at {:.0} deg: gap {g}",
+                                        a.to_degrees(),
+                                        b.to_degrees()
+                                    );
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("closest links of two fingers {:.2} mm", closest * 1e3);
     }
 }

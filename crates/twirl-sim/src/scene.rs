@@ -42,6 +42,20 @@ use crate::sensors::JointSensors;
 /// Radius of links 1 and 2 as colliders, m.
 pub const LINK_RADIUS_M: f32 = 0.004;
 
+/// The Stanford/JPL layout's fingertip as a collider.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FingertipShape {
+    /// The distal link's own capsule, lying along the bar: a line contact,
+    /// as the paper's cylindrical fingertips made.
+    #[default]
+    Line,
+    /// A ball of radius r_f at the nominal contact and nothing else on the
+    /// distal link: a point contact, which rapier gives no twisting
+    /// friction (FACTS.md, fourth spike), for showing the paper's yaw
+    /// failure.
+    Point,
+}
+
 /// The rapier bodies of one finger.
 #[derive(Debug, Clone)]
 pub(crate) struct FingerBodies {
@@ -78,6 +92,7 @@ pub struct Scene {
     pub(crate) section: BarSection,
     pub(crate) config: SimConfig,
     torques: [[f32; 3]; 3],
+    bar_moment: Vector3<f32>,
     steps: u64,
 }
 
@@ -103,6 +118,12 @@ impl Scene {
     /// Validates `config` (every field, then reachability) and builds the
     /// scene with the fingertips on their first contacts, at rest.
     pub fn new(config: &SimConfig) -> Result<Self, ConfigError> {
+        Self::with_fingertip(config, FingertipShape::Line)
+    }
+
+    /// [`Scene::new`] with the Stanford/JPL fingertips of `shape` (the
+    /// planar layout's are unchanged).
+    pub fn with_fingertip(config: &SimConfig, shape: FingertipShape) -> Result<Self, ConfigError> {
         let section = config.validate_fields()?;
         let setup = hand_setup(config, &section)?;
         let mut world = PhysicsWorld::new();
@@ -110,7 +131,7 @@ impl Scene {
         world.integration_parameters = integration_parameters(config);
 
         let (bar, bar_collider) = Self::insert_bar(&mut world, config, &section)?;
-        let fingers = [0, 1, 2].map(|i| Self::insert_finger(&mut world, config, &setup, i));
+        let fingers = [0, 1, 2].map(|i| Self::insert_finger(&mut world, config, &setup, i, shape));
         Ok(Self {
             world,
             bar,
@@ -120,6 +141,7 @@ impl Scene {
             section,
             config: config.clone(),
             torques: [[0.0; 3]; 3],
+            bar_moment: Vector3::zeros(),
             steps: 0,
         })
     }
@@ -173,6 +195,7 @@ impl Scene {
         config: &SimConfig,
         setup: &HandSetup,
         i: usize,
+        shape: FingertipShape,
     ) -> FingerBodies {
         let finger = &setup.geometry.fingers[i];
         let h = &config.hand;
@@ -199,11 +222,17 @@ impl Scene {
                 link_colliders.push(world.insert_collider(c, Some(body)));
             } else {
                 let distal = link.normalize() * finger.distal_length;
-                let shaft = ColliderBuilder::capsule_from_endpoints(
-                    Vector::ZERO,
-                    distal,
-                    finger.fingertip_radius,
-                )
+                let point =
+                    h.layout == HandLayoutKind::StanfordJpl && shape == FingertipShape::Point;
+                let shaft = if point {
+                    ColliderBuilder::ball(finger.fingertip_radius).translation(link)
+                } else {
+                    ColliderBuilder::capsule_from_endpoints(
+                        Vector::ZERO,
+                        distal,
+                        finger.fingertip_radius,
+                    )
+                }
                 .mass(h.link_mass_kg[j])
                 .friction(h.friction[i])
                 .friction_combine_rule(CoefficientCombineRule::Multiply)
@@ -321,9 +350,22 @@ impl Scene {
         }
     }
 
+    /// Sets an external moment on the bar (world, N m), held until changed:
+    /// a disturbance for showing which grasps resist yaw. Zero by default.
+    pub fn set_bar_moment(&mut self, moment: Vector3<f32>) {
+        self.bar_moment = moment;
+    }
+
     /// Advances the physics by one step.
     pub fn step(&mut self) {
         self.apply_torques();
+        if let Some(rb) = self.world.bodies.get_mut(self.bar) {
+            rb.reset_torques(false);
+            if self.bar_moment.iter().all(|m| m.is_finite()) && self.bar_moment != Vector3::zeros()
+            {
+                rb.add_torque(to_glam(&self.bar_moment), true);
+            }
+        }
         self.world.step();
         self.steps += 1;
     }

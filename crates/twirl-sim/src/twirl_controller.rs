@@ -17,6 +17,7 @@ use twirl_servo::gait::{Gait, GaitConfig, GaitStatus, Senses, StaticsLabels};
 
 use crate::config::HandLayoutKind;
 use crate::hand_setup::HandSetup;
+use crate::line_contact::{LineContactGains, hold_line_contacts};
 use crate::sensors::JointSensors;
 use crate::simulation::{HandController, Progress, SlipLabels};
 
@@ -52,6 +53,8 @@ pub struct TwirlController {
     start_polar: [f32; 3],
     status: GaitStatus,
     pub(crate) last_output: Option<HandOutput>,
+    /// 3D layout: each distal link's direction along the bar.
+    line_contacts: Option<[Vector3<f32>; 3]>,
 }
 
 fn polar(v: &Vector3<f32>) -> f32 {
@@ -87,6 +90,8 @@ impl TwirlController {
             start_polar,
             status,
             last_output: None,
+            line_contacts: (layout == HandLayoutKind::StanfordJpl)
+                .then(|| pose.kinematics.map(|k| k.distal_direction)),
         })
     }
 
@@ -123,6 +128,9 @@ impl HandController for TwirlController {
                     damping_nms_per_rad: w.damping_nms_per_rad,
                 });
             }
+        }
+        if let Some(along_bar) = &self.line_contacts {
+            hold_line_contacts(&mut setpoints, along_bar, LineContactGains::default());
         }
         let out = self
             .servo

@@ -206,8 +206,9 @@ impl FingerGeometry {
 /// set by the tip's distance from joint 1's axis (`l_2 sin |q2|`). So the
 /// layout asks the twirling gait to leave the height along the bar free
 /// (zero stiffness along the bar) and to hold the distal link along the
-/// bar; the height then moves by a few millimetres over a finger's sector
-/// (the tests bound it), which a line contact 50-70 mm long does not mind.
+/// bar; the height then moves by at most 2.6 mm over a finger's sector
+/// (twirl-sim's `hand_setup` tests: 170-degree sectors, contacts up to 8
+/// mm along a face), which a 70 mm line contact does not mind.
 ///
 /// - The thumb (`fingers[0]`) comes from the -z end of the bar with joint 1
 ///   *on* the bar's axis: its distance from joint 1 is the fingertip's from
@@ -218,9 +219,18 @@ impl FingerGeometry {
 ///   planar spike's sector centres, 155 and 33 degrees). Each middle link
 ///   then reaches outward from its own side and the two never cross; the
 ///   knuckles stand 10.5 mm apart, clear of each other at a link radius of
-///   4 mm. The thumb works the bar's lower half and the fingers its upper
-///   half, so the thumb and a finger pass one another staggered along the
-///   bar's length.
+///   4 mm; the closest two fingers' links come in any order the gait
+///   keeps is 1.7 mm (two fingertip cylinders sharing a face). The thumb
+///   works the bar's lower half and the fingers its upper half, so the
+///   thumb and a finger pass one another staggered along the bar's length.
+/// - Rejected: joint 1 across the bar (the fourth spike: 171-192 degrees
+///   of sweep with 15-17 degrees of tilt, at a constant height), and joint
+///   1 along the distal link but off the bar's axis at a constant height
+///   (the tilt grows with the tip's distance change from joint 1's axis;
+///   7.7 degrees over 315 degrees in the spike), because any tilt of a
+///   50-70 mm cylinder into the face lifts one end and leaves a point
+///   contact: 1 degree lifts the far end 1 mm, three times the contacts'
+///   0.3 mm sink.
 /// - l_f = 60 mm puts joint 3 10 mm beyond the end of the 10 cm bar when
 ///   the contact is at its middle (z = 0), so the middle link clears the
 ///   bar's end; the distal cylinder (80 mm) lies on the face from 20 mm
