@@ -187,7 +187,10 @@ fn bad_flags_and_files_are_one_line_exit_2_and_write_nothing() {
         &["--servo-rate = 5000", "physics rate"],
     );
     check(sim(&["--log-rate=-1"]), &["--log-rate = -1"]);
-    check(sim(&["--tendons"]), &["--tendons", "not available"]);
+    check(
+        sim(&["--tendon-rate", "200"]),
+        &["--tendon-rate = 200", "add --tendons"],
+    );
     // Flags that pass alone but give a hand that cannot be built: the error says so.
     check(
         sim(&["--finger-radius", "0.02"]),
@@ -204,7 +207,10 @@ fn bad_flags_and_files_are_one_line_exit_2_and_write_nothing() {
     assert!(line.starts_with(&format!("error: {bad_field}: ")), "{line}");
     let truncated = dir.join("cut.toml");
     let printed = twirl(&["config"]).stdout;
-    std::fs::write(&truncated, &printed[..printed.len() / 2]).unwrap();
+    // Cut inside a table header, as a write stopped half way would.
+    let text = String::from_utf8(printed).unwrap();
+    let cut = text.find("[sim.hand]").unwrap() + "[sim.ha".len();
+    std::fs::write(&truncated, &text[..cut]).unwrap();
     refused(
         &[
             "sim",
@@ -319,4 +325,16 @@ fn ctrl_c_finishes_the_log_with_what_was_simulated() {
     assert_eq!(summary["interrupted"], Value::Bool(true));
     let info = twirl(&["info", &out]);
     assert!(info.status.success(), "{info:?}");
+}
+
+#[test]
+fn with_tendons_the_log_has_the_tensions() {
+    let dir = scratch("sim-cli", "tendons");
+    let out = path_in(&dir, "run.mcap");
+    let s = sim_json(&["--tendons", "--duration", "0.2", "--out", &out]);
+    assert!(s["sim_seconds"].as_f64().unwrap() > 0.0, "{s}");
+    let info = twirl(&["info", &out]);
+    let text = String::from_utf8(info.stdout).unwrap();
+    assert!(text.contains("on 9 channels"), "{text}");
+    assert!(text.contains("/tendons         twirl.Tendons"), "{text}");
 }

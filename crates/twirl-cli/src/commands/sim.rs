@@ -20,7 +20,7 @@ use twirl_cli::output::OutputFile;
 use twirl_cli::run::config::RunConfig;
 use twirl_cli::run::summary::RunSummary;
 use twirl_cli::run::{Run, RunError, paper_rates_hz};
-use twirl_sim::{BarShape, Mode, SimConfig};
+use twirl_sim::{BarShape, Mode, SimConfig, TendonConfig};
 
 use crate::error::CliError;
 use crate::figures::{check, friction, print_stdout};
@@ -114,14 +114,15 @@ pub struct SimArgs {
     /// [default: 1000]
     #[arg(long, value_name = "HZ")]
     pub servo_rate: Option<f64>,
-    /// Tendon tension servo rate, Hz (with --tendons) [default: 1000]
+    /// Tendon tension servo rate, Hz (needs --tendons, or [sim.hand.tendons] in the file)
+    /// [default: 1000]
     #[arg(long, value_name = "HZ")]
     pub tendon_rate: Option<f64>,
     /// Servo rates of a known hand; --servo-rate and --tendon-rate override it
     #[arg(long, value_enum)]
     pub preset: Option<Preset>,
-    /// Drive the joints through the tendon model (tension dynamics, motor stiction); refused
-    /// with a clear error until the simulator has the model
+    /// Drive the joints through the tendon model: tension servo, tendons and motors with
+    /// stiction (sim.hand.tendons, twirl-sim's defaults)
     #[arg(long)]
     pub tendons: bool,
     /// Read the configuration from this TOML file (`twirl config` prints the defaults,
@@ -214,10 +215,18 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
     if let Some(seed) = args.seed {
         config.sim.seed = seed;
     }
+    if args.tendons {
+        config
+            .sim
+            .hand
+            .tendons
+            .get_or_insert_with(TendonConfig::default);
+    }
+    let mut tendon_hz = None;
     if let Some(Preset::Paper) = args.preset {
         let (servo, tendon) = paper_rates_hz();
         config.run.servo_rate_hz = servo;
-        config.run.tendon_rate_hz = tendon;
+        tendon_hz = Some(tendon);
     }
     if let Some(hz) = args.servo_rate {
         config.run.servo_rate_hz = positive("--servo-rate", hz)?;
@@ -230,13 +239,22 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
         )?;
     }
     if let Some(hz) = args.tendon_rate {
-        config.run.tendon_rate_hz = positive("--tendon-rate", hz)?;
+        tendon_hz = Some(positive("--tendon-rate", hz)?);
+    }
+    if let Some(hz) = tendon_hz {
+        match &mut config.sim.hand.tendons {
+            Some(tendons) => tendons.servo_period_s = (1.0 / hz) as f32,
+            None if args.tendon_rate.is_some() => {
+                return Err(CliError::BadInput(format!(
+                    "--tendon-rate = {hz}: the tendon model is off (add --tendons)"
+                )));
+            }
+            // The preset's tendon rate applies only where there are tendons.
+            None => {}
+        }
     }
     if let Some(hz) = args.log_rate {
         config.run.log_rate_hz = positive("--log-rate", hz)?;
-    }
-    if args.tendons {
-        config.run.tendons = true;
     }
     config
         .validate()
@@ -259,6 +277,8 @@ fn source(args: &SimArgs) -> String {
         ("--seed", args.seed.is_some()),
         ("--servo-rate", args.servo_rate.is_some()),
         ("--preset", args.preset.is_some()),
+        ("--tendons", args.tendons),
+        ("--tendon-rate", args.tendon_rate.is_some()),
     ]
     .into_iter()
     .filter_map(|(flag, given)| given.then_some(flag))
@@ -270,12 +290,7 @@ fn source(args: &SimArgs) -> String {
 }
 
 fn start_error(args: &SimArgs, e: RunError) -> CliError {
-    match e {
-        RunError::Unavailable(_) if args.tendons => CliError::BadInput(
-            "--tendons: the tendon model is not available in the simulator yet".into(),
-        ),
-        e => CliError::BadInput(format!("{}: {e}", source(args))),
-    }
+    CliError::BadInput(format!("{}: {e}", source(args)))
 }
 
 fn progress_bar(args: &SimArgs, target: usize) -> ProgressBar {
@@ -503,10 +518,20 @@ mod tests {
     fn the_paper_preset_sets_both_rates_and_a_rate_flag_overrides_it() {
         let c = config(&["--preset", "paper"]).unwrap();
         assert!((c.run.servo_rate_hz - 100.0 / 3.0).abs() < 1e-3);
-        assert!((c.run.tendon_rate_hz - 100.0).abs() < 1e-3);
-        let c = config(&["--preset", "paper", "--servo-rate", "250"]).unwrap();
+        // No tendons, no tendon rate.
+        assert_eq!(c.sim.hand.tendons, None);
+        let c = config(&["--preset", "paper", "--tendons"]).unwrap();
+        let period = c.sim.hand.tendons.unwrap().servo_period_s;
+        assert!((period - 0.01).abs() < 1e-6, "{period}");
+        let c = config(&["--preset", "paper", "--servo-rate", "250", "--tendons"]).unwrap();
         assert_eq!(c.run.servo_rate_hz, 250.0);
-        assert!((c.run.tendon_rate_hz - 100.0).abs() < 1e-3);
+        let c = config(&["--preset", "paper", "--tendons", "--tendon-rate", "500"]).unwrap();
+        assert!((c.sim.hand.tendons.unwrap().servo_period_s - 0.002).abs() < 1e-7);
+        assert!(
+            config(&["--tendon-rate", "500"])
+                .unwrap_err()
+                .contains("add --tendons")
+        );
     }
 
     #[test]
@@ -523,7 +548,7 @@ mod tests {
                 "--duration = inf: must be finite and > 0",
             ),
             (
-                &["--tendon-rate", "0"],
+                &["--tendons", "--tendon-rate", "0"],
                 "--tendon-rate = 0: must be finite and > 0",
             ),
             (&["--finger-radius=-0.01"], "--finger-radius = -0.01"),

@@ -29,10 +29,6 @@ pub struct RunSettings {
     pub duration_s: f64,
     /// Force servo and gait rate, Hz (the controller's tick).
     pub servo_rate_hz: f64,
-    /// Tendon tension servo rate, Hz (used when tendons are simulated).
-    pub tendon_rate_hz: f64,
-    /// Whether the fingers are driven through the tendon model.
-    pub tendons: bool,
     /// Frames a second of simulated time kept in the log and the animation, Hz.
     pub log_rate_hz: f64,
 }
@@ -45,8 +41,6 @@ impl Default for RunSettings {
             // About 1.3 s a regrasp (FACTS.md, third spike): twice that, as a cap.
             duration_s: 30.0,
             servo_rate_hz: 1000.0,
-            tendon_rate_hz: 1000.0,
-            tendons: false,
             // Smooth in Foxglove and in the SVG; a 30 s run stays a few megabytes.
             log_rate_hz: 50.0,
         }
@@ -121,7 +115,6 @@ impl RunConfig {
         for (field, value) in [
             ("run.duration_s", r.duration_s),
             ("run.servo_rate_hz", r.servo_rate_hz),
-            ("run.tendon_rate_hz", r.tendon_rate_hz),
             ("run.log_rate_hz", r.log_rate_hz),
         ] {
             if !(value.is_finite() && value > 0.0) {
@@ -176,14 +169,6 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "run.servo_rate_hz",
         "Force servo and gait tick rate, Hz (the paper's hand ran it at 33 Hz).",
-    ),
-    (
-        "run.tendon_rate_hz",
-        "Tendon tension servo rate, Hz, when tendons are on (the paper's: 100 Hz).",
-    ),
-    (
-        "run.tendons",
-        "Drive the joints through the tendon model (tension dynamics, motor stiction).",
     ),
     (
         "run.log_rate_hz",
@@ -266,7 +251,8 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "sim.hand",
         "The hand: three fingers, the thumb (finger 0) opposing fingers 1 and 2. Optional: \
          contacts = [{ face = 3, along_m = 0.0, z_m = 0.0 }, ...] (three) sets each first \
-         contact; by default the nominal pinch.",
+         contact; by default the nominal pinch. A [sim.hand.tendons] table (any of its \
+         fields, e.g. servo_period_s = 0.001) turns the tendon model on.",
     ),
     (
         "sim.hand.layout",

@@ -95,6 +95,7 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
     let sensors = scene.joint_sensors();
     let torques = scene.joint_torques();
     let contacts = scene.contacts();
+    let tensions = sim.tendons().tensions();
     let config = scene.config();
     let fingers = (0..3)
         .map(|f| {
@@ -141,7 +142,7 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
                 commanded,
                 contact: contact_frame(&contacts[f], config.hand.friction[f], config.mode),
                 operation: operation_name(status.operations[f]).to_owned(),
-                tendon_tensions_n: None,
+                tendon_tensions_n: tensions.map(|t| t[f].iter().map(|&n| f64::from(n)).collect()),
             }
         })
         .collect();

@@ -48,14 +48,12 @@ pub fn paper_rates_hz() -> (f64, f64) {
 pub enum RunError {
     /// The configuration is invalid: `field = value: reason`.
     Config(String),
-    /// A feature the configuration asks for is not simulated yet.
-    Unavailable(String),
 }
 
 impl fmt::Display for RunError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Config(m) | Self::Unavailable(m) => f.write_str(m),
+            Self::Config(m) => f.write_str(m),
         }
     }
 }
@@ -84,11 +82,6 @@ impl Run {
     /// Builds the scene and the controller of `config`, checking it first.
     pub fn new(config: &RunConfig) -> Result<Self, RunError> {
         config.validate().map_err(RunError::Config)?;
-        if config.run.tendons {
-            return Err(RunError::Unavailable(
-                "run.tendons = true: the tendon model is not available in the simulator yet".into(),
-            ));
-        }
         let sim_error = |e: twirl_sim::ConfigError| RunError::Config(format!("sim.{e}"));
         let scene = Scene::new(&config.sim).map_err(sim_error)?;
         let controller = TwirlController::new(
@@ -181,10 +174,7 @@ mod tests {
     }
 
     #[test]
-    fn tendons_are_refused_until_simulated_and_bad_fields_are_named() {
-        let mut c = RunConfig::default();
-        c.run.tendons = true;
-        assert!(matches!(Run::new(&c), Err(RunError::Unavailable(_))));
+    fn bad_fields_are_named() {
         let mut c = RunConfig::default();
         c.sim.hand.friction[2] = -0.5;
         let e = Run::new(&c).err().unwrap();
