@@ -3,7 +3,8 @@
 use twirl_servo::force_servo::ServoConfig;
 use twirl_servo::gait::GaitConfig;
 use twirl_sim::{
-    FailureLimits, Mode, Scene, SimConfig, Simulation, Summary, TwirlController, WristGains,
+    FailureLimits, FailureMode, Mode, Scene, SimConfig, Simulation, Summary, TwirlController,
+    WristGains,
 };
 
 fn twirl(config: &SimConfig, gait: GaitConfig, seconds: f64, regrasps: usize) -> Summary {
@@ -27,17 +28,18 @@ fn twirl(config: &SimConfig, gait: GaitConfig, seconds: f64, regrasps: usize) ->
 
 #[test]
 fn the_gait_completes_a_first_regrasp_turning_the_bar_forward() {
-    // Where the gait stands today (planar defaults, servo and gait at
-    // 1 kHz): the first regrasp turns the bar 48-49 degrees, its sweep
-    // ending on the sensed stop; the pinch pair drifts about 11 mm along
-    // the pinch axis meanwhile and the second regrasp drops the bar.
+    // Planar defaults, servo and gait at 1 kHz: the first regrasp turns
+    // the bar 60 degrees, its sweep ending on the sensed stop, and the bar
+    // stays within half a millimetre of its start.
     let config = SimConfig::for_mode(Mode::Planar);
     let s = twirl(&config, GaitConfig::default(), 3.0, 1);
     assert_eq!(s.failure, None, "{s:?}");
     let r = &s.regrasps[0];
     assert_eq!(r.index, 1);
     // Counter-clockwise, the gait's default direction.
-    assert!(r.rotation_deg > 30.0 && r.rotation_deg < 70.0, "{r:?}");
+    assert!((r.rotation_deg - 60.0).abs() < 2.0, "{r:?}");
+    let moved = (r.position_m[0].powi(2) + r.position_m[1].powi(2)).sqrt();
+    assert!(moved < 5e-4, "{r:?}");
     // Its Land phase is section 2's three-finger grasp: pusher P (finger
     // 1), fixed Q (the thumb), disturbance H (finger 2).
     let labels = r.labels.expect("a three-finger phase");
@@ -45,8 +47,9 @@ fn the_gait_completes_a_first_regrasp_turning_the_bar_forward() {
 }
 
 #[test]
-#[ignore = "target not yet met: the second regrasp drops the bar (pinch pair drifts along its axis)"]
 fn planar_defaults_twirl_two_revolutions() {
+    // Issue 4's planar target. Measured: 12 regrasps in 13.3 s simulated,
+    // 55-65 degrees each, 0.5 mm net translation per revolution.
     let config = SimConfig::for_mode(Mode::Planar);
     let s = twirl(&config, GaitConfig::default(), 30.0, 12);
     assert_eq!(s.failure, None, "{s:?}");
@@ -56,4 +59,97 @@ fn planar_defaults_twirl_two_revolutions() {
     }
     let per_rev = s.translation_per_revolution_m.unwrap();
     assert!(per_rev < 1e-3, "{} mm per revolution", per_rev * 1e3);
+    // Which finger slips in the Land phase, section 2's three-finger grasp
+    // (pusher P, fixed Q, disturbance H): the paper says the pusher. Here
+    // the bar pivots about the pusher by a degree or two and the fixed
+    // finger, a position hold, is the one that slides (0.3-1 mm); the
+    // pusher and the landing finger stay put.
+    for r in &s.regrasps {
+        let l = r.labels.expect("every regrasp has a Land phase");
+        let [fixed, pusher, landing] = [l.fixed, l.pusher, l.disturbance].map(|f| r.slide_m[f]);
+        assert!(fixed > 2e-4 && pusher < 1e-4 && landing < 1e-4, "{r:?}");
+        assert!(r.slip_phase_rotation_deg.abs() < 3.0, "{r:?}");
+    }
+}
+
+/// The largest distance, over the fingers, between where a contact sits
+/// along its face in `a` and in `b` at the end of regrasp `k` (fingers on
+/// different faces, as at a corner, are left out).
+fn placement_error(a: &Summary, b: &Summary, k: usize) -> f32 {
+    let (ra, rb) = (&a.regrasps[k], &b.regrasps[k]);
+    (0..3)
+        .filter_map(
+            |f| match (ra.contacts_on_faces[f], rb.contacts_on_faces[f]) {
+                (Some((fa, xa)), Some((fb, xb))) if fa == fb => Some((xa - xb).abs()),
+                _ => None,
+            },
+        )
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn a_thumb_placed_2_mm_off_nominal_leaves_an_error_that_does_not_grow() {
+    // The paper: a finger displaced from nominal is brought back by the
+    // following regrasps. Measured here, against the nominal run: the
+    // largest contact offset is 2.1 mm over regrasps 1-3 and 1.6 mm over
+    // 7-9 with the thumb 2 mm forward (2.0 and 1.3 mm with it 2 mm back):
+    // it shrinks a little, it does not grow. Not every finger is as
+    // forgiving: finger 1 placed 2 mm back walks onto a corner by regrasp
+    // 12 (see the failure sweep).
+    let nominal = twirl(
+        &SimConfig::for_mode(Mode::Planar),
+        GaitConfig::default(),
+        12.0,
+        9,
+    );
+    let mut config = SimConfig::for_mode(Mode::Planar);
+    config.hand.placement_offset_m[0][0] = 0.002;
+    let s = twirl(&config, GaitConfig::default(), 12.0, 9);
+    assert_eq!(s.failure, None, "{s:?}");
+    assert_eq!((nominal.regrasps.len(), s.regrasps.len()), (9, 9));
+    let first = (0..3)
+        .map(|k| placement_error(&s, &nominal, k))
+        .fold(0.0, f32::max);
+    let last = (6..9)
+        .map(|k| placement_error(&s, &nominal, k))
+        .fold(0.0, f32::max);
+    assert!(first > 1.5e-3, "the error is there at first: {first}");
+    assert!(last <= first, "grew from {first} to {last} m");
+}
+
+#[test]
+fn placement_error_and_unequal_friction_fail_as_named() {
+    // A small sweep over the failure modes asked for on purpose. Measured
+    // over 12 regrasps: unequal friction (0.2/0.5/0.8, 0.4/0.5/0.6 and the
+    // reverse, each finger alone at 0.3) never failed: the sweep turns the
+    // bar by command and the contacts that slide carry little load. A
+    // placement error did: finger 1 placed 3 mm back dropped the bar in
+    // regrasp 7 (2 mm back: regrasp 12; the thumb 4 mm back: regrasp 12),
+    // each time after a contact walked onto a corner and the bar slid off
+    // more than 15 mm.
+    let cases: [(&str, [f32; 3], f32, Option<FailureMode>); 2] = [
+        ("friction 0.2/0.5/0.8", [0.2, 0.5, 0.8], 0.0, None),
+        (
+            "finger 1 placed 3 mm back",
+            [0.5; 3],
+            -0.003,
+            Some(FailureMode::Dropped),
+        ),
+    ];
+    for (name, friction, offset, expected) in cases {
+        let mut config = SimConfig::for_mode(Mode::Planar);
+        config.hand.friction = friction;
+        config.hand.placement_offset_m[1][0] = offset;
+        let s = twirl(&config, GaitConfig::default(), 9.0, 7);
+        assert_eq!(
+            s.failure.as_ref().map(|f| f.mode),
+            expected,
+            "{name}: {s:?}"
+        );
+        if expected.is_none() {
+            assert_eq!(s.regrasps.len(), 7, "{name}");
+        } else {
+            assert!(s.regrasps.len() >= 4, "{name}: failed early: {s:?}");
+        }
+    }
 }

@@ -127,7 +127,10 @@ pub struct HandConfig {
     /// line contact), m. The Stanford/JPL layout's line is its distal link.
     pub fingertip_line_length_m: f32,
     /// Centre distance of the two fingers sharing a face in the nominal
-    /// grasp, m.
+    /// grasp, m. Planar default 10.5 mm: the gait's pattern repeats only
+    /// if the pair's spacing equals what the contacts creep apart in one
+    /// regrasp (about 5 mm each, measured), and 12 mm put the landing
+    /// finger on the face's corner. 3D keeps 12 mm.
     pub finger_spacing_m: f32,
     /// Which way the fingers' elbows bend in the initial posture.
     pub elbow: crate::hand_setup::Elbow,
@@ -168,7 +171,7 @@ impl Default for HandConfig {
             friction: [0.5; 3],
             fingertip_radius_m: 0.005,
             fingertip_line_length_m: 0.02,
-            finger_spacing_m: 0.012,
+            finger_spacing_m: 0.0105,
             elbow: crate::hand_setup::Elbow::Auto,
             contacts: None,
             placement_offset_m: [[0.0; 3]; 3],
@@ -270,6 +273,7 @@ impl SimConfig {
         };
         if mode == Mode::ThreeD {
             config.hand.layout = HandLayoutKind::StanfordJpl;
+            config.hand.finger_spacing_m = 0.012;
         }
         config
     }

@@ -10,8 +10,9 @@
 //!
 //! Per regrasp: the bar's rotation about its long axis; the rotation of the
 //! slip phase (the Figure 2-3 phase, while the controller says so) next to
-//! twirl-core's eq 13 prediction for it, computed at the phase's start
-//! from the contacts and forces measured there (finger 1 the pusher,
+//! twirl-core's eq 13 prediction for it, computed at the phase's first
+//! step on which all three labelled fingers touch the bar, from the
+//! contacts and forces measured there (finger 1 the pusher,
 //! finger 2 the fixed finger, finger 3 the disturbance, as the controller
 //! labels them); how far each fingertip slid on the bar during that phase
 //! (the integral of its contact's slip speed) and which slid most.
@@ -93,6 +94,10 @@ pub struct RegraspRecord {
     pub slipped_finger: Option<usize>,
     /// The bar's centre at the end, relative to its start, m.
     pub position_m: [f32; 3],
+    /// Where each fingertip touches the bar at the end: the face and the
+    /// offset along it from its midpoint (counter-clockwise positive), m;
+    /// `None` when it does not touch.
+    pub contacts_on_faces: [Option<(usize, f32)>; 3],
 }
 
 /// What a run did.
@@ -153,6 +158,7 @@ struct Open {
     prediction: Result<f32, String>,
     labels: Option<SlipLabels>,
     slide_m: [f32; 3],
+    awaiting_contact: bool,
 }
 
 /// The closed loop.
@@ -202,6 +208,7 @@ impl<C: HandController> Simulation<C> {
                 prediction: Err("no slip phase".into()),
                 labels: None,
                 slide_m: [0.0; 3],
+                awaiting_contact: false,
             },
             records: Vec::new(),
             failure: None,
@@ -289,7 +296,7 @@ impl<C: HandController> Simulation<C> {
         let time = self.scene.time_s();
         if progress.regrasp != self.open.index {
             if self.open.index > 0 {
-                self.close(time, rotation);
+                self.close(time, rotation, contacts);
             }
             self.open = Open {
                 index: progress.regrasp,
@@ -300,6 +307,7 @@ impl<C: HandController> Simulation<C> {
                 prediction: Err("no slip phase".into()),
                 labels: None,
                 slide_m: [0.0; 3],
+                awaiting_contact: false,
             };
         }
         match (progress.slip_phase, self.open.slip_start_rotation) {
@@ -307,8 +315,15 @@ impl<C: HandController> Simulation<C> {
                 self.open.slip_start_rotation = Some(rotation);
                 self.open.labels = Some(labels);
                 self.open.prediction = self.predict(labels, contacts);
+                self.open.awaiting_contact = !all_touch(labels, contacts);
             }
-            (Some(_), Some(start)) => {
+            (Some(labels), Some(start)) => {
+                // A finger landing in the phase touches a little after its
+                // start: eq 13 needs all three.
+                if self.open.awaiting_contact && all_touch(labels, contacts) {
+                    self.open.prediction = self.predict(labels, contacts);
+                    self.open.awaiting_contact = false;
+                }
                 self.open.slip_rotation = rotation - start;
                 let dt = self.scene.dt_s();
                 for (slide, c) in self.open.slide_m.iter_mut().zip(contacts) {
@@ -321,7 +336,8 @@ impl<C: HandController> Simulation<C> {
         }
     }
 
-    fn close(&mut self, time: f64, rotation: f64) {
+    fn close(&mut self, time: f64, rotation: f64, contacts: &[FingerContact; 3]) {
+        let contacts_on_faces = contacts.map(|c| c.touching.then(|| self.on_face(&c.point)));
         let o = &self.open;
         let slipped_finger = (0..3)
             .filter(|&f| o.slide_m[f] > SLIP_THRESHOLD_M)
@@ -338,7 +354,26 @@ impl<C: HandController> Simulation<C> {
             slide_m: o.slide_m,
             slipped_finger,
             position_m: [p.x, p.y, p.z],
+            contacts_on_faces,
         });
+    }
+
+    /// The face of the bar under world point `point` (the one the ray from
+    /// the bar's centre crosses) and the offset along it from its midpoint.
+    fn on_face(&self, point: &Vector3<f32>) -> (usize, f32) {
+        let pose = self.scene.bar_pose();
+        let b = pose.rotation.inverse() * (point - pose.position);
+        let section = self.scene.section();
+        let outward = |i: usize| {
+            let n = section.face(i).inward_normal;
+            -(b.x * n[0] + b.y * n[1])
+        };
+        let face = (0..section.face_count())
+            .max_by(|&i, &j| outward(i).total_cmp(&outward(j)))
+            .unwrap_or(0);
+        let f = section.face(face);
+        let along = (b.x - f.midpoint[0]) * f.direction[0] + (b.y - f.midpoint[1]) * f.direction[1];
+        (face, along)
     }
 
     /// Eq 13 for the grasp as measured now, in the bar's frame.
@@ -420,6 +455,13 @@ impl<C: HandController> Simulation<C> {
             wall_time_s: self.wall_time_s,
         }
     }
+}
+
+/// Whether the three labelled fingers all touch the bar.
+fn all_touch(labels: SlipLabels, contacts: &[FingerContact; 3]) -> bool {
+    [labels.pusher, labels.fixed, labels.disturbance]
+        .iter()
+        .all(|&f| contacts.get(f).is_some_and(|c| c.touching))
 }
 
 /// The Jacobian-transpose pinch as a controller, ticking every physics

@@ -4,16 +4,27 @@
 //!
 //! The gait leaves the planar stand-in's third degree of freedom (its
 //! redundant wrist) free; this adapter adds a distal-link hold
-//! ([`DistalHold`]) that turns the distal link by [`WRIST_FOLLOW`] of the
-//! fingertip's polar angle about the gait's centre estimate, from its
-//! starting direction: FACTS.md's third spike found holding it radial
-//! needed over 230 degrees of wrist travel and clamping it made fingers
-//! creep unequally. The Stanford/JPL layout needs no hold (its Jacobian is
-//! square).
+//! ([`DistalHold`]). Each finger keeps to its own sector of the bar (it
+//! rides the bar forward about 150 degrees and hops back), centred
+//! [`SECTOR_LAG_RAD`] behind its base's polar angle about the bar. The
+//! distal link points at the bar from that sector's centre, turned by
+//! [`WRIST_FOLLOW`] of the fingertip's polar angle from there: at both ends
+//! of the sector it then comes at its face from the base's side. Turning
+//! it from its start direction instead (the start posture puts it along
+//! the face normal) left the finger brought round with its distal link
+//! pointing through the bar: it struck a corner and landed on the wrong
+//! face. The start posture's offset from this rule is kept until the
+//! finger's first Travel, when it is off the bar, and fades out there.
+//! Holding the link radial needed over 230 degrees of wrist travel
+//! (FACTS.md); a small follow also leaves the locked fingertips to roll on
+//! their faces as the bar turns, which is the contact creep the gait's
+//! landing offset matches. The Stanford/JPL layout needs no hold (its
+//! Jacobian is square).
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Vector3;
+use twirl_core::angle::wrap_angle;
 use twirl_servo::force_servo::{DistalHold, ForceServo, HandInput, HandOutput, ServoConfig};
-use twirl_servo::gait::{Gait, GaitConfig, GaitStatus, Senses, StaticsLabels};
+use twirl_servo::gait::{Gait, GaitConfig, GaitStatus, Phase, Senses, StaticsLabels};
 
 use crate::config::HandLayoutKind;
 use crate::hand_setup::HandSetup;
@@ -24,9 +35,20 @@ use crate::simulation::{HandController, Progress, SlipLabels};
 /// Fraction of the fingertip's polar angle the planar distal link follows.
 pub const WRIST_FOLLOW: f32 = 0.15;
 
-/// Distal hold gains of the planar stand-in.
+/// How far a finger's sector centre lags its base's polar angle about
+/// the bar, against the turn, rad: 25 degrees, chosen from the gait's
+/// geometry (a finger's ride, from landing to lift, sits a little behind
+/// its base), not tuned.
+pub const SECTOR_LAG_RAD: f32 = 0.44;
+
+/// Distal hold of the planar stand-in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WristGains {
+    /// Fraction of the fingertip's polar angle the distal link follows.
+    pub follow: f32,
+    /// How far each finger's sector centre lags its base's polar angle
+    /// about the bar, against the turn, rad.
+    pub sector_lag_rad: f32,
     /// N m/rad.
     pub stiffness_nm_per_rad: f32,
     /// N m s/rad.
@@ -36,6 +58,8 @@ pub struct WristGains {
 impl Default for WristGains {
     fn default() -> Self {
         Self {
+            follow: WRIST_FOLLOW,
+            sector_lag_rad: SECTOR_LAG_RAD,
             stiffness_nm_per_rad: 0.05,
             damping_nms_per_rad: 5e-4,
         }
@@ -49,8 +73,9 @@ pub struct TwirlController {
     gait: Gait,
     period_s: f32,
     wrist: Option<WristGains>,
-    start_distal: [Vector3<f32>; 3],
-    start_polar: [f32; 3],
+    sector_centre: [f32; 3],
+    start_offset: [f32; 3],
+    offset_left: [f32; 3],
     status: GaitStatus,
     pub(crate) last_output: Option<HandOutput>,
     /// 3D layout: each distal link's direction along the bar.
@@ -59,6 +84,13 @@ pub struct TwirlController {
 
 fn polar(v: &Vector3<f32>) -> f32 {
     v.y.atan2(v.x)
+}
+
+/// The distal link's world angle for a fingertip at polar angle `theta`
+/// about the bar: pointing at the bar from the sector's centre `centre`,
+/// turned by `follow` of the tip's polar angle from there.
+fn distal_rule(centre: f32, follow: f32, theta: f32) -> f32 {
+    centre + core::f32::consts::PI + follow * wrap_angle(theta - centre)
 }
 
 impl TwirlController {
@@ -77,17 +109,28 @@ impl TwirlController {
         let senses = Senses::from_pose(&pose);
         let gait = Gait::new(gait_config, &senses).map_err(|e| format!("{e:?}"))?;
         let status = gait.status();
-        let start_distal = pose.kinematics.map(|k| k.distal_direction);
-        let start_polar = pose
-            .kinematics
-            .map(|k| polar(&(k.tip - status.centre_estimate)));
+        let sign = gait_config.direction.sign();
+        let sector_centre = [0, 1, 2].map(|f| {
+            polar(&(setup.geometry.fingers[f].base_position - status.centre_estimate))
+                - wrist.sector_lag_rad * sign
+        });
+        let start_offset = [0, 1, 2].map(|f| {
+            let k = &pose.kinematics[f];
+            let rule = distal_rule(
+                sector_centre[f],
+                wrist.follow,
+                polar(&(k.tip - status.centre_estimate)),
+            );
+            wrap_angle(polar(&k.distal_direction) - rule)
+        });
         Ok(Self {
             servo,
             gait,
             period_s,
             wrist: (layout == HandLayoutKind::Planar).then_some(wrist),
-            start_distal,
-            start_polar,
+            sector_centre,
+            start_offset,
+            offset_left: [1.0; 3],
             status,
             last_output: None,
             line_contacts: (layout == HandLayoutKind::StanfordJpl)
@@ -116,14 +159,20 @@ impl HandController for TwirlController {
             .map_err(|e| format!("{e:?}"))?;
         self.status = self.gait.status();
         if let Some(w) = self.wrist {
+            let st = &self.status;
+            if st.phase == Phase::Travel {
+                let h = st.roles.h;
+                let s = (st.phase_time_s / self.gait.config().travel_time_s).clamp(0.0, 1.0);
+                if let Some(left) = self.offset_left.get_mut(h) {
+                    *left = left.min(1.0 - s * s * (3.0 - 2.0 * s));
+                }
+            }
             for (f, s) in setpoints.iter_mut().enumerate() {
-                let tip = pose.kinematics[f].tip - self.status.centre_estimate;
-                let mut turn = polar(&tip) - self.start_polar[f];
-                turn = twirl_core::angle::wrap_angle(turn);
-                let direction = Rotation3::from_axis_angle(&Vector3::z_axis(), WRIST_FOLLOW * turn)
-                    * self.start_distal[f];
+                let tip = pose.kinematics[f].tip - st.centre_estimate;
+                let angle = distal_rule(self.sector_centre[f], w.follow, polar(&tip))
+                    + self.start_offset[f] * self.offset_left[f];
                 s.distal = Some(DistalHold {
-                    direction,
+                    direction: Vector3::new(angle.cos(), angle.sin(), 0.0),
                     stiffness_nm_per_rad: w.stiffness_nm_per_rad,
                     damping_nms_per_rad: w.damping_nms_per_rad,
                 });

@@ -62,7 +62,10 @@ pub struct GaitConfig {
     pub regrasp_angle_rad: f32,
     /// P and Q's pinch force toward each other: 1.0 (spike).
     pub pinch_force_n: f32,
-    /// H's push along the pinch normal while it lands: 1.0 (spike).
+    /// H's push along the pinch normal while it lands: 0.5, so that the
+    /// landing face's two fingers together balance P's pinch (H + Q = P).
+    /// At 1.0 (H alone matching P) the simulator's Q, a position hold, was
+    /// pushed off the bar and lost contact.
     pub land_push_n: f32,
     /// Q's tangential force about P while H lands, only with
     /// [`FixedFinger::P`] (section 2's disturbance F3theta): 0.0. Positive
@@ -105,9 +108,12 @@ pub struct GaitConfig {
     pub travel_roll_rad: f32,
     /// Where travel ends, outside the landing face: 0.004.
     pub approach_clearance_m: f32,
-    /// Where H lands, along the face from Q toward the bar's turn: 0.012
-    /// (the layout's finger spacing). The spike found this must match the
-    /// contacts' creep within 0.5 mm: the first number to tune.
+    /// Where H lands, along the face from Q toward the bar's turn: 0.0105.
+    /// The grasp repeats from regrasp to regrasp only if this equals how far
+    /// the sweep moves the lone finger's contact relative to the pair's (the
+    /// contacts creep along their faces as the locked fingertips roll, about
+    /// 5 mm each way in a 60-degree sweep, measured); it must also exceed
+    /// the fingertip's diameter. 12 mm landed on the face's corner.
     pub landing_offset_m: f32,
     /// Land at least this long before the sweep may start: 0.1.
     pub land_min_time_s: f32,
@@ -135,7 +141,7 @@ impl Default for GaitConfig {
             fingertip_radius_m: 0.005,
             regrasp_angle_rad: FRAC_PI_3,
             pinch_force_n: 1.0,
-            land_push_n: 1.0,
+            land_push_n: 0.5,
             land_disturbance_n: 0.0,
             sweep_lone_force_n: 1.0,
             sweep_pair_force_n: 0.5,
@@ -150,7 +156,7 @@ impl Default for GaitConfig {
             travel_rise_fraction: 0.25,
             travel_roll_rad: 0.0,
             approach_clearance_m: 0.004,
-            landing_offset_m: 0.012,
+            landing_offset_m: 0.0105,
             land_min_time_s: 0.1,
             land_max_time_s: 0.4,
             contact_tolerance_m: 0.001,

@@ -81,6 +81,9 @@ pub struct Gait {
     /// sweep's stop.
     nominal_normal: Vector3<f32>,
     centre: Vector3<f32>,
+    /// The centre estimate of the start grasp: the sweep turns the bar
+    /// about this fixed world point, so the pattern stays put in the world.
+    anchor: Vector3<f32>,
     last_sweep: Option<SweepEnd>,
 }
 
@@ -121,9 +124,11 @@ impl Gait {
             centre_offset: Vector3::zeros(),
             nominal_normal: Vector3::zeros(),
             centre: Vector3::zeros(),
+            anchor: Vector3::zeros(),
             last_sweep: None,
         };
         gait.begin_regrasp(senses)?;
+        gait.anchor = gait.centre;
         gait.nominal_normal = gait.plane.rotate(&gait.start_normal, gait.regrasp_turn);
         Ok(gait)
     }
@@ -440,7 +445,14 @@ impl Gait {
                 // H pushes toward the point across the bar from its landing;
                 // Q holds against the point across from itself.
                 let h_plan = world_hold(landing - n * width, &landing, o, push)?;
-                let q_plan = world_hold(x[q] - n * width, &x[q], o, held)?;
+                // Per face the normal forces balance (H + Q = P): Q's hold
+                // is biased by what H leaves of P's pinch, so it sits on its
+                // target rather than being pushed off the bar.
+                let q_load = Load {
+                    bias: Vector3::new((c.pinch_force_n - c.land_push_n).max(0.0), 0.0, 0.0),
+                    ..held
+                };
+                let q_plan = world_hold(x[q] - n * width, &x[q], o, q_load)?;
                 self.replan(h, h_plan, senses);
                 self.replan(q, q_plan, senses);
             }
@@ -479,16 +491,24 @@ impl Gait {
         let o = c.orientation;
         let n = estimate.normal;
         let rate = c.sweep_rate_rad_per_s * c.direction.sign();
+        // Each fingertip's place about the estimate, taken about the anchor:
+        // a drift of the grasp from the start is pulled back while it turns.
+        let shift = self.anchor - estimate.centre;
         for (finger, inward) in [
             (h, -n * c.sweep_pair_force_n),
             (q, -n * c.sweep_pair_force_n),
             (p, n * c.sweep_lone_force_n),
         ] {
-            let coords = coords_of(&x[finger], &estimate.centre, &o, "fingertip on the centre")?;
+            let coords = coords_of(
+                &(x[finger] + shift),
+                &self.anchor,
+                &o,
+                "fingertip on the centre",
+            )?;
             let bias = cartesian_to_spherical(&coords, &(o * inward))
                 .map_err(|_| GaitError::Degenerate { what: "sweep bias" })?;
             let plan = Plan {
-                origin: PlanOrigin::Centre,
+                origin: PlanOrigin::World(self.anchor),
                 r: Profile::Const(coords.r()),
                 theta: Profile::Rate {
                     from: coords.theta(),

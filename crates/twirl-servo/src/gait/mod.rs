@@ -23,8 +23,24 @@
 //! |---|---|---|---|---|
 //! | Lift | `lift_time_s` | about the centre estimate, `lift_distance_m` off its face, stiffness 200 | origin Q's fingertip, radial bias 1 N, sideways 800 | origin P's fingertip, radial bias 1 N, sideways 800 |
 //! | Travel | `travel_time_s` | about the centre, theta swept against the turn (~147 deg) at the corners' radius plus clearance, to just outside its landing point | as Lift | as Lift |
-//! | Land | H on Q's face line and still (after `land_min_time_s`), or `land_max_time_s` | origin across the bar from its landing point (`landing_offset_m` beside Q), radial bias 1 N, sideways 200 | as Lift | world position hold, 800 on all axes, radial bias 1 N |
-//! | Sweep | the H-Q line at its nominal world angle, or `sweep_max_time_s` | about the centre, theta swept forward, 0.5 N along its face normal | same, 1 N | same, 0.5 N |
+//! | Land | H on Q's face line and still (after `land_min_time_s`), or `land_max_time_s` | origin across the bar from its landing point (`landing_offset_m` beside Q), radial bias 0.5 N, sideways 200 | as Lift | world position hold, 800 on all axes, radial bias 0.5 N |
+//! | Sweep | the H-Q line at its nominal world angle, or `sweep_max_time_s` | about the anchor, theta swept forward, 0.5 N along its face normal | same, 1 N | same, 0.5 N |
+//!
+//! Why these numbers (measured in twirl-sim, planar stand-in fingers):
+//! - Normal forces balance per face in Land as in Sweep (H + Q = P). With H
+//!   pushing 1 N against P's 1 N, Q (a position hold) had nothing left to
+//!   push and came off the bar; the bar was then dropped.
+//! - The sweep turns every finger about the anchor, the start grasp's
+//!   centre estimate, a fixed world point, not about the estimate of the
+//!   moment: about a point computed from the fingertips themselves the
+//!   grasp's translation is unrestrained, and the bar drifted 9 mm in one
+//!   sweep. Each finger's place relative to the current estimate is kept,
+//!   so a drift from the start is pulled back at 200 N/m.
+//! - `landing_offset_m` (10.5 mm, with the simulator's pair spacing the
+//!   same) must equal how far a sweep moves the lone finger's contact along
+//!   its face relative to the pair's: the locked fingertips roll about
+//!   5 mm each way in 60 degrees. Then the grasp at each regrasp's start
+//!   repeats the first; 12 mm landed H on the face's corner.
 //!
 //! The centre estimate: midway between the pinched faces and, along them,
 //! midway between the pair's midpoint and the lone finger (exact for the
@@ -72,9 +88,18 @@
 //! (second spike); turning about a contact also carries the bar's centre
 //! round, out of a real hand's workspace. A commanded sweep about the
 //! centre with the world-angle stop turned 60.0 degrees a regrasp for 30 of
-//! 30 regrasps, each fingertip inside its own sector. Which finger slips in
-//! this gait (the paper says the pusher) is still open: the simulator can
-//! answer it with either [`FixedFinger`].
+//! 30 regrasps, each fingertip inside its own sector.
+//!
+//! Which finger slips: this gait does not agree with the paper. In the
+//! simulator's Land phase (the only three-finger phase with section 2's
+//! labels) the bar turns a degree or two about the pusher P, and the one
+//! that slides (0.3-1 mm) is the fixed finger Q, the position hold; the
+//! pusher and the landing finger stay put. Eq 13, taken once all three
+//! touch, mostly says the same from the measured forces: the pusher
+//! sticks (`Finger1DoesNotSlip`), so there is no Figure 2-3 rotation to
+//! predict. The 60 degrees come from the commanded sweep, not from slip at
+//! a pusher. [`FixedFinger::P`] (the paper's labels) is not yet tried in
+//! the simulator.
 //!
 //! # Transitions
 //!

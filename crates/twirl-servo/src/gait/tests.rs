@@ -40,7 +40,8 @@ fn rot(a: f32) -> Rotation3<f32> {
 impl Bar {
     fn new(config: &GaitConfig) -> Self {
         let y = config.bar_across_flats_m / 2.0 + config.fingertip_radius_m;
-        let s = 0.012;
+        // The pair spacing the landing offset keeps (the simulator's default).
+        let s = config.landing_offset_m;
         let up = Vector3::y();
         let tips = [
             Tip::Contact {
