@@ -194,7 +194,7 @@ fn bad_flags_and_files_are_one_line_exit_2_and_write_nothing() {
     // Flags that pass alone but give a hand that cannot be built: the error says so.
     check(
         sim(&["--finger-radius", "0.02"]),
-        &["the defaults with --finger-radius: sim.hand.finger_spacing_m = 0.012"],
+        &["the defaults with --finger-radius: sim.hand.finger_spacing_m = 0.0105"],
     );
 
     let bad_field = dir.join("bad-field.toml");
