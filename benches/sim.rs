@@ -30,11 +30,9 @@ use std::time::{Duration, Instant};
 
 use criterion::measurement::WallTime;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use twirl::servo::force_servo::ServoConfig;
 use twirl::servo::gait::GaitConfig;
 use twirl::sim::{
     FailureLimits, Mode, PinchGains, PinchHold, Scene, SimConfig, Simulation, TwirlController,
-    WristGains,
 };
 
 const SETTLE_STEPS: usize = 200;
@@ -161,15 +159,9 @@ fn twirl_first_second(c: &mut Criterion) {
         let config = SimConfig::for_mode(mode);
         let build = || {
             let scene = Scene::new(&config).expect("default scene");
-            let controller = TwirlController::new(
-                scene.setup(),
-                config.hand.layout,
-                ServoConfig::default(),
-                GaitConfig::default(),
-                1e-3,
-                WristGains::default(),
-            )
-            .expect("default controller");
+            let controller =
+                TwirlController::for_scene(&scene, &config, GaitConfig::default(), 1e-3)
+                    .expect("default controller");
             Simulation::new(&config, controller, FailureLimits::default()).expect("default scene")
         };
         group.bench_function(mode.to_string(), |b| {

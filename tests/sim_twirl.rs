@@ -1,23 +1,13 @@
 //! The closed loop with twirl-servo's force servo and twirling gait.
 
-use twirl_servo::force_servo::ServoConfig;
 use twirl_servo::gait::GaitConfig;
 use twirl_sim::{
     FailureLimits, FailureMode, Mode, Scene, SimConfig, Simulation, Summary, TwirlController,
-    WristGains,
 };
 
 fn twirl(config: &SimConfig, gait: GaitConfig, seconds: f64, regrasps: usize) -> Summary {
     let scene = Scene::new(config).unwrap();
-    let controller = TwirlController::new(
-        scene.setup(),
-        config.hand.layout,
-        ServoConfig::default(),
-        gait,
-        1e-3,
-        WristGains::default(),
-    )
-    .unwrap();
+    let controller = TwirlController::for_scene(&scene, config, gait, 1e-3).unwrap();
     let limits = FailureLimits {
         jam_time_s: 3.0,
         ..FailureLimits::default()

@@ -2,24 +2,15 @@
 //! `AxialHandLayout` (line contacts along the bar), twirl-servo's force
 //! servo and gait with the line-contact adapter (`twirl_sim::line_contact`).
 
-use twirl_servo::force_servo::ServoConfig;
 use twirl_servo::gait::GaitConfig;
 use twirl_sim::{
     FailureLimits, FailureMode, Mode, Scene, SimConfig, Simulation, Summary, TwirlController,
-    WristGains,
 };
 
 fn twirl(config: &SimConfig, seconds: f64, regrasps: usize) -> Summary {
     let scene = Scene::new(config).unwrap();
-    let controller = TwirlController::new(
-        scene.setup(),
-        config.hand.layout,
-        ServoConfig::default(),
-        GaitConfig::default(),
-        1e-3,
-        WristGains::default(),
-    )
-    .unwrap();
+    let controller =
+        TwirlController::for_scene(&scene, config, GaitConfig::default(), 1e-3).unwrap();
     let limits = FailureLimits {
         jam_time_s: 3.0,
         ..FailureLimits::default()

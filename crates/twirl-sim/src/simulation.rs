@@ -161,6 +161,24 @@ struct Open {
     awaiting_contact: bool,
 }
 
+impl Open {
+    /// Regrasp `index`, begun at `start_s` with the bar at `start_rotation`
+    /// (rad), before its slip phase.
+    fn new(index: u32, start_s: f64, start_rotation: f64) -> Self {
+        Self {
+            index,
+            start_s,
+            start_rotation,
+            slip_start_rotation: None,
+            slip_rotation: 0.0,
+            prediction: Err("no slip phase".into()),
+            labels: None,
+            slide_m: [0.0; 3],
+            awaiting_contact: false,
+        }
+    }
+}
+
 /// The closed loop.
 pub struct Simulation<C> {
     scene: Scene,
@@ -199,17 +217,7 @@ impl<C: HandController> Simulation<C> {
             tracker,
             monitor: FailureMonitor::new(limits),
             period_steps,
-            open: Open {
-                index: 0,
-                start_s: 0.0,
-                start_rotation: 0.0,
-                slip_start_rotation: None,
-                slip_rotation: 0.0,
-                prediction: Err("no slip phase".into()),
-                labels: None,
-                slide_m: [0.0; 3],
-                awaiting_contact: false,
-            },
+            open: Open::new(0, 0.0, 0.0),
             records: Vec::new(),
             failure: None,
             wall_time_s: 0.0,
@@ -298,17 +306,7 @@ impl<C: HandController> Simulation<C> {
             if self.open.index > 0 {
                 self.close(time, rotation, contacts);
             }
-            self.open = Open {
-                index: progress.regrasp,
-                start_s: time,
-                start_rotation: rotation,
-                slip_start_rotation: None,
-                slip_rotation: 0.0,
-                prediction: Err("no slip phase".into()),
-                labels: None,
-                slide_m: [0.0; 3],
-                awaiting_contact: false,
-            };
+            self.open = Open::new(progress.regrasp, time, rotation);
         }
         match (progress.slip_phase, self.open.slip_start_rotation) {
             (Some(labels), None) => {

@@ -26,9 +26,10 @@ use twirl_core::angle::wrap_angle;
 use twirl_servo::force_servo::{DistalHold, ForceServo, HandInput, HandOutput, ServoConfig};
 use twirl_servo::gait::{Gait, GaitConfig, GaitStatus, Phase, Senses, StaticsLabels};
 
-use crate::config::HandLayoutKind;
+use crate::config::{HandLayoutKind, SimConfig};
 use crate::hand_setup::HandSetup;
 use crate::line_contact::{LineContactGains, hold_line_contacts};
+use crate::scene::Scene;
 use crate::sensors::JointSensors;
 use crate::simulation::{HandController, Progress, SlipLabels};
 
@@ -94,6 +95,25 @@ fn distal_rule(centre: f32, follow: f32, theta: f32) -> f32 {
 }
 
 impl TwirlController {
+    /// The controller for the hand of `scene`, built from `config`, with
+    /// the default servo and wrist gains and the gait `gait_config`,
+    /// ticking every `period_s`: what the CLI, the tests and the benches run.
+    pub fn for_scene(
+        scene: &Scene,
+        config: &SimConfig,
+        gait_config: GaitConfig,
+        period_s: f32,
+    ) -> Result<Self, String> {
+        Self::new(
+            scene.setup(),
+            config.hand.layout,
+            ServoConfig::default(),
+            gait_config,
+            period_s,
+            WristGains::default(),
+        )
+    }
+
     /// A controller for the hand of `setup`, ticking every `period_s`.
     pub fn new(
         setup: &HandSetup,

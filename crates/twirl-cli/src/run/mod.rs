@@ -20,10 +20,9 @@ pub mod timed;
 
 use std::fmt;
 
-use twirl_servo::force_servo::ServoConfig;
 use twirl_servo::gait::GaitConfig;
 use twirl_servo::scheduler::SchedulerConfig;
-use twirl_sim::{Scene, Simulation, TwirlController, WristGains};
+use twirl_sim::{Scene, Simulation, TwirlController};
 
 use self::config::RunConfig;
 use self::frame_of::TwirlSimulation;
@@ -84,13 +83,11 @@ impl Run {
         config.validate().map_err(RunError::Config)?;
         let sim_error = |e: twirl_sim::ConfigError| RunError::Config(format!("sim.{e}"));
         let scene = Scene::new(&config.sim).map_err(sim_error)?;
-        let controller = TwirlController::new(
-            scene.setup(),
-            config.sim.hand.layout,
-            ServoConfig::default(),
+        let controller = TwirlController::for_scene(
+            &scene,
+            &config.sim,
             GaitConfig::default(),
             (1.0 / config.run.servo_rate_hz) as f32,
-            WristGains::default(),
         )
         .map_err(|e| RunError::Config(format!("the gait cannot start on this hand: {e}")))?;
         let sim = Simulation::new(&config.sim, Timed::new(controller), config.failure)
