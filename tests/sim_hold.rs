@@ -2,7 +2,9 @@
 //! eq 20), the contact-force readout agrees with statics, and a run is
 //! bit-for-bit repeatable.
 
-use twirl_sim::{BarTracker, ContactPlacement, Mode, PinchGains, PinchHold, Scene, SimConfig};
+use twirl_sim::{
+    BarTracker, ContactPlacement, HandLayoutKind, Mode, PinchGains, PinchHold, Scene, SimConfig,
+};
 
 /// Runs the pinch for `steps`, returning the scene, the tracker and the
 /// bar's (x, y, z, twist) after every step as raw bits.
@@ -33,8 +35,11 @@ fn run_hold(
 
 #[test]
 fn three_fingers_hold_the_bar_still_for_a_second_in_both_modes() {
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let config = SimConfig::for_mode(mode);
+    for (mode, layout) in [
+        (Mode::Planar, HandLayoutKind::Planar),
+        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    ] {
+        let config = SimConfig::for_layout(mode, layout);
         let gains = PinchGains::default();
         let (scene, tracker, _) = run_hold(&config, gains, 1000);
         assert!(
@@ -84,7 +89,7 @@ fn three_fingers_hold_the_bar_still_for_a_second_in_both_modes() {
 
 #[test]
 fn same_config_and_seed_give_bit_identical_runs() {
-    let mut config = SimConfig::for_mode(Mode::ThreeD);
+    let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
     config.hand.placement_noise_m = 3e-4;
     config.seed = 42;
     let (_, _, a) = run_hold(&config, PinchGains::default(), 300);
@@ -100,8 +105,8 @@ fn same_config_and_seed_give_bit_identical_runs() {
 /// normal: a pure-force pinch is neutral along its own axis and would
 /// wander; with the spring, equilibrium still demands equal forces, so
 /// finger 2's commanded 1 N is what both must read.
-fn two_finger_pinch(mode: Mode) -> (SimConfig, PinchGains) {
-    let mut config = SimConfig::for_mode(mode);
+fn two_finger_pinch(mode: Mode, layout: HandLayoutKind) -> (SimConfig, PinchGains) {
+    let mut config = SimConfig::for_layout(mode, layout);
     config.hand.contacts = Some([
         ContactPlacement {
             face: 0,
@@ -130,8 +135,11 @@ fn two_finger_pinch(mode: Mode) -> (SimConfig, PinchGains) {
 
 #[test]
 fn a_two_finger_pinch_reads_back_the_commanded_normal_forces() {
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let (config, gains) = two_finger_pinch(mode);
+    for (mode, layout) in [
+        (Mode::Planar, HandLayoutKind::Planar),
+        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    ] {
+        let (config, gains) = two_finger_pinch(mode, layout);
         let (scene, tracker, _) = run_hold(&config, gains, 500);
         let c = scene.contacts();
         assert!(!c[2].touching, "{mode}: the parked finger stays off");
@@ -170,8 +178,11 @@ fn a_two_finger_pinch_reads_back_the_commanded_normal_forces() {
 fn friction_readout_carries_the_weight() {
     // Gravity along -x, in the twirling plane: the three pinching fingers'
     // friction must hold the bar's weight, m g along +x.
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let mut config = SimConfig::for_mode(mode);
+    for (mode, layout) in [
+        (Mode::Planar, HandLayoutKind::Planar),
+        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    ] {
+        let mut config = SimConfig::for_layout(mode, layout);
         config.physics.gravity_m_s2 = [-9.81, 0.0, 0.0];
         let weight = config.bar.mass_kg * 9.81;
         // The thumb also springs along its normal, so that the pinch pair
@@ -212,8 +223,11 @@ fn friction_readout_carries_the_weight() {
 fn an_overload_slips_every_contact_at_the_friction_limit() {
     // 40 m/s^2 along -x asks 2 N of friction from a grasp that can give
     // mu (1 + 0.5 + 0.5) = 1 N: the bar slides through the fingers.
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let mut config = SimConfig::for_mode(mode);
+    for (mode, layout) in [
+        (Mode::Planar, HandLayoutKind::Planar),
+        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    ] {
+        let mut config = SimConfig::for_layout(mode, layout);
         config.physics.gravity_m_s2 = [-40.0, 0.0, 0.0];
         // Stiff sideways, so that the fingertips do not ride along with
         // the bar while their friction builds up.

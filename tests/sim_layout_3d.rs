@@ -4,7 +4,8 @@
 
 use nalgebra::Vector3;
 use twirl_sim::{
-    BarTracker, ContactPlacement, FingertipShape, Mode, PinchGains, PinchHold, Scene, SimConfig,
+    BarTracker, ContactPlacement, FingertipShape, HandLayoutKind, Mode, PinchGains, PinchHold,
+    Scene, SimConfig,
 };
 
 /// A moment about the pinch axis (world y, thumb on -y, fingers on +y), N m:
@@ -32,7 +33,7 @@ fn hold(config: &SimConfig, shape: FingertipShape, gains: PinchGains, steps: usi
 /// Thumb and finger 2 opposed across the bar's middle, finger 3 parked
 /// 10 mm off the bar (the same pinch as tests/sim_hold.rs).
 fn two_finger_pinch() -> (SimConfig, PinchGains) {
-    let mut config = SimConfig::for_mode(Mode::ThreeD);
+    let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
     let on = |face, along_m| ContactPlacement {
         face,
         along_m,
@@ -50,7 +51,7 @@ fn two_finger_pinch() -> (SimConfig, PinchGains) {
 
 #[test]
 fn three_line_contacts_hold_the_bar_against_a_twist() {
-    let config = SimConfig::for_mode(Mode::ThreeD);
+    let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
     let t = hold(&config, FingertipShape::Line, PinchGains::default(), 600);
     let tilt = t.max_tilt().to_degrees();
     assert!(tilt < 0.5, "yawed {tilt} degrees");

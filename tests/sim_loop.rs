@@ -2,8 +2,8 @@
 //! named, the record cut per regrasp.
 
 use twirl_sim::{
-    FailureLimits, FailureMode, HandController, JointSensors, Mode, PinchGains, PinchHold,
-    Progress, Scene, SimConfig, Simulation, SlipLabels,
+    FailureLimits, FailureMode, HandController, HandLayoutKind, JointSensors, Mode, PinchGains,
+    PinchHold, Progress, Scene, SimConfig, Simulation, SlipLabels,
 };
 
 fn pinch(config: &SimConfig) -> PinchHold {
@@ -13,8 +13,11 @@ fn pinch(config: &SimConfig) -> PinchHold {
 
 #[test]
 fn a_held_bar_runs_a_second_without_failure() {
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let config = SimConfig::for_mode(mode);
+    for (mode, layout) in [
+        (Mode::Planar, HandLayoutKind::Planar),
+        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    ] {
+        let config = SimConfig::for_layout(mode, layout);
         let mut sim = Simulation::new(&config, pinch(&config), FailureLimits::default()).unwrap();
         let s = sim.run(1.0, usize::MAX);
         assert_eq!(s.failure, None, "{mode}");

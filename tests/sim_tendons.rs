@@ -5,12 +5,12 @@
 
 use twirl_servo::tendon::TendonError;
 use twirl_sim::{
-    BarTracker, FailureLimits, FailureMode, HandController, JointSensors, Mode, MotorMotion,
-    PinchGains, PinchHold, Scene, SimConfig, Simulation, TendonConfig, Tendons,
+    BarTracker, FailureLimits, FailureMode, HandController, HandLayoutKind, JointSensors, Mode,
+    MotorMotion, PinchGains, PinchHold, Scene, SimConfig, Simulation, TendonConfig, Tendons,
 };
 
-fn with_tendons(mode: Mode, tendons: TendonConfig) -> SimConfig {
-    let mut config = SimConfig::for_mode(mode);
+fn with_tendons(mode: Mode, layout: HandLayoutKind, tendons: TendonConfig) -> SimConfig {
+    let mut config = SimConfig::for_layout(mode, layout);
     config.hand.tendons = Some(tendons);
     config
 }
@@ -31,9 +31,12 @@ fn tracking_error(t: &Tendons<impl HandController>) -> f32 {
 
 #[test]
 fn the_pinch_holds_the_bar_through_the_tendons() {
-    for mode in [Mode::Planar, Mode::ThreeD] {
+    for (mode, layout) in [
+        (Mode::Planar, HandLayoutKind::Planar),
+        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    ] {
         let tendons = TendonConfig::default();
-        let config = with_tendons(mode, tendons.clone());
+        let config = with_tendons(mode, layout, tendons.clone());
         let mut sim = Simulation::new(&config, pinch(&config), FailureLimits::default()).unwrap();
         assert!(sim.tendons().is_on());
         let mut tracker = BarTracker::new(&sim.scene().bar_pose());
@@ -112,6 +115,7 @@ impl HandController for Constant {
 fn free_finger(kp: f32, request: f32) -> (f32, Simulation<Constant>) {
     let mut config = with_tendons(
         Mode::Planar,
+        HandLayoutKind::Planar,
         TendonConfig {
             kp,
             ..TendonConfig::default()
@@ -181,7 +185,11 @@ fn the_model_is_off_by_default_and_its_config_is_checked() {
     let sim = Simulation::new(&config, pinch(&config), FailureLimits::default()).unwrap();
     assert!(!sim.tendons().is_on());
     assert_eq!(sim.tendons().tensions(), None);
-    let mut bad = with_tendons(Mode::Planar, TendonConfig::default());
+    let mut bad = with_tendons(
+        Mode::Planar,
+        HandLayoutKind::Planar,
+        TendonConfig::default(),
+    );
     if let Some(t) = bad.hand.tendons.as_mut() {
         t.max_tension_n = 0.5;
     }

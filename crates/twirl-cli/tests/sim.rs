@@ -154,10 +154,15 @@ fn the_printed_configuration_gives_the_same_run_as_the_defaults() {
         &path_in(&dir, "c.mcap"),
     ]);
     assert_ne!(slippery["rotation_deg"], plain["rotation_deg"]);
-    // The 3D defaults print too, with the Stanford/JPL layout.
+    // The 3D defaults print too, with the stand-in fingers unless told otherwise.
     let three_d = twirl(&["config", "--mode", "3d"]);
     let text = String::from_utf8(three_d.stdout).unwrap();
-    assert!(text.contains("mode = \"3d\"") && text.contains("layout = \"stanford_jpl\""));
+    assert!(text.contains("mode = \"3d\"") && text.contains("layout = \"planar\""));
+    let axial = twirl(&["config", "--mode", "3d", "--layout", "stanford-jpl"]);
+    let text = String::from_utf8(axial.stdout).unwrap();
+    assert!(
+        text.contains("layout = \"stanford_jpl\"") && text.contains("finger_spacing_m = 0.012")
+    );
 }
 
 #[test]

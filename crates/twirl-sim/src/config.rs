@@ -59,7 +59,10 @@ pub enum HandLayoutKind {
     #[default]
     Planar,
     /// The Stanford/JPL finger (joint 1 across joints 2 and 3, which are
-    /// parallel), the distal link itself lying along the bar.
+    /// parallel), the distal link itself lying along the bar. It holds the
+    /// bar and turns it the first regrasp, but its fingertips turn with the
+    /// bar and barely roll, so the gait's contact pattern walks off the
+    /// faces by the second ([`SimConfig::for_mode`]).
     StanfordJpl,
 }
 
@@ -264,15 +267,43 @@ pub struct SimConfig {
 }
 
 impl SimConfig {
-    /// The defaults for `mode`: the planar layout in planar mode, the
-    /// Stanford/JPL layout in 3D.
+    /// The defaults for `mode`: the three-link stand-in (the planar
+    /// layout) in both modes. In 3D the bar is free in all six degrees of
+    /// freedom, so it can yaw and slide along its axis, held by the
+    /// fingertips' line contacts alone.
+    ///
+    /// The 3D default is not the Stanford/JPL finger ([`Self::for_layout`]
+    /// with [`HandLayoutKind::StanfordJpl`]) because that hand cannot keep
+    /// the gait's contact pattern. The gait's grasp repeats from regrasp to
+    /// regrasp only if each sweep moves the lone finger's contact along its
+    /// face, relative to the pair's, by the landing offset (10.5 mm, at
+    /// least a fingertip's diameter). The locked fingertips must roll that
+    /// far. A cylinder rolls by r_f times its turn relative to the face.
+    /// The stand-in's distal link turns by 0.15 of the bar's turn, so it
+    /// rolls about 5 mm each way in 60 degrees. The Stanford/JPL
+    /// fingertip's turn about its own axis is its joint 1 angle, and joint
+    /// 1 runs along the bar on or near its axis, so the fingertip turns
+    /// with the bar and hardly rolls: 1.1-1.5 mm in a regrasp, measured
+    /// (`tests/sim_twirl_3d.rs`). Sliding a face instead is marginal: the
+    /// two faces carry equal normal forces, so with equal friction the
+    /// sticking face can hold no more than the sliding one drags. H then
+    /// lands beside Q past the face's corner in the second regrasp and the
+    /// bar is dropped.
     pub fn for_mode(mode: Mode) -> Self {
+        Self::for_layout(mode, HandLayoutKind::Planar)
+    }
+
+    /// The defaults for `mode` with the finger layout `layout`: the first
+    /// grasp's finger spacing is 10.5 mm for the stand-in (the gait's
+    /// landing offset) and 12 mm for the Stanford/JPL finger (its two
+    /// fingers' knuckles clear each other).
+    pub fn for_layout(mode: Mode, layout: HandLayoutKind) -> Self {
         let mut config = Self {
             mode,
             ..Self::default()
         };
-        if mode == Mode::ThreeD {
-            config.hand.layout = HandLayoutKind::StanfordJpl;
+        config.hand.layout = layout;
+        if layout == HandLayoutKind::StanfordJpl {
             config.hand.finger_spacing_m = 0.012;
         }
         config
@@ -374,7 +405,9 @@ mod tests {
         let back: SimConfig = serde_json::from_str(&json).unwrap();
         assert_eq!(back, c);
         let three_d = SimConfig::for_mode(Mode::ThreeD);
-        assert_eq!(three_d.hand.layout, HandLayoutKind::StanfordJpl);
+        assert_eq!(three_d.hand.layout, HandLayoutKind::Planar);
+        let axial = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+        assert_eq!(axial.hand.finger_spacing_m, 0.012);
         assert_eq!(c.physics.dt_s, 1e-3);
         assert_eq!(c.hand.friction, [0.5; 3]);
         assert_eq!(c.physics.gravity_m_s2, [0.0; 3]);

@@ -154,7 +154,7 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         ConfigError::new("hand.layout", format!("{:?}", h.layout), e.to_string())
     };
 
-    let geometry = match h.layout {
+    let mut geometry = match h.layout {
         HandLayoutKind::Planar => PlanarHandLayout {
             dimensions: PlanarDimensions {
                 fingertip_radius: r_f,
@@ -190,6 +190,15 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
     };
     let mut initial_joint_angles = [[0.0; 3]; 3];
     for i in 0..3 {
+        if h.layout == HandLayoutKind::Planar {
+            // The stand-in's joints all run along the bar, so a finger works
+            // in one plane across it: the plane through its contact. Contacts
+            // at different heights are a placement error the free bar (3D)
+            // can yaw from.
+            if let Some(f) = geometry.fingers.get_mut(i) {
+                f.base_position.z = contacts[i].z;
+            }
+        }
         let finger = &geometry.fingers[i];
         // The servo's fingertip point is the fingertip's axis, r_f outside
         // the face.
@@ -247,8 +256,11 @@ mod tests {
 
     #[test]
     fn default_fingertips_touch_their_faces_in_both_layouts() {
-        for mode in [Mode::Planar, Mode::ThreeD] {
-            let c = SimConfig::for_mode(mode);
+        for (mode, layout) in [
+            (Mode::Planar, HandLayoutKind::Planar),
+            (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+        ] {
+            let c = SimConfig::for_layout(mode, layout);
             let s = setup(&c).unwrap();
             for i in 0..3 {
                 let k = s.geometry.fingers[i]
@@ -265,6 +277,22 @@ mod tests {
             assert!(s.normals[0].y > 0.99 && s.normals[1].y < -0.99 && s.normals[2].y < -0.99);
             assert!(s.contacts[1].x < s.contacts[2].x);
         }
+    }
+
+    #[test]
+    fn a_stand_in_finger_works_in_the_plane_through_its_contact() {
+        // The thumb 15 mm along the bar: its whole finger moves with it,
+        // the other two stay in the middle plane.
+        let mut c = SimConfig::for_mode(Mode::ThreeD);
+        c.hand.placement_offset_m[0] = [0.0, 0.0, 0.015];
+        let s = setup(&c).unwrap();
+        let k = s.geometry.fingers[0]
+            .kinematics(&s.initial_joint_angles[0])
+            .unwrap();
+        assert!((s.geometry.fingers[0].base_position.z - 0.015).abs() < 1e-7);
+        assert!((k.tip.z - 0.015).abs() < 1e-6, "{:?}", k.tip);
+        assert!((k.tip + s.normals[0] * c.hand.fingertip_radius_m - s.contacts[0]).norm() < 1e-5);
+        assert_eq!(s.geometry.fingers[1].base_position.z, 0.0);
     }
 
     #[test]
@@ -384,7 +412,7 @@ mod sector_tests {
 
     #[test]
     fn every_fingertip_lies_flat_through_its_sector_clear_of_the_bar() {
-        let config = SimConfig::for_mode(Mode::ThreeD);
+        let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
         let section = config.validate_fields().unwrap();
         let s = hand_setup(&config, &section).unwrap();
         let half_length = 0.5 * config.bar.length_m;
@@ -428,7 +456,7 @@ mod sector_tests {
         // The gait keeps the fingertips' cyclic order round the bar (finger
         // 3, finger 2, thumb, counter-clockwise) and at least one finger
         // spacing apart: check every such pair of postures in the sectors.
-        let config = SimConfig::for_mode(Mode::ThreeD);
+        let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
         let section = config.validate_fields().unwrap();
         let s = hand_setup(&config, &section).unwrap();
         let centres = AxialHandLayout::default().base_angles;

@@ -83,12 +83,15 @@ impl TwirlController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{Mode, SimConfig};
+    use crate::config::{HandLayoutKind, Mode, SimConfig};
 
     #[test]
     fn links_chain_from_the_base_to_the_fingertip_touching_the_bar() {
-        for mode in [Mode::Planar, Mode::ThreeD] {
-            let scene = Scene::new(&SimConfig::for_mode(mode)).unwrap();
+        for (mode, layout) in [
+            (Mode::Planar, HandLayoutKind::Planar),
+            (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+        ] {
+            let scene = Scene::new(&SimConfig::for_layout(mode, layout)).unwrap();
             for f in 0..3 {
                 let s = scene.finger_shape(f).unwrap();
                 // Each link starts where the previous ends.

@@ -481,8 +481,11 @@ mod tests {
 
     #[test]
     fn rapier_chain_matches_core_kinematics_at_the_initial_posture() {
-        for mode in [Mode::Planar, Mode::ThreeD] {
-            let scene = Scene::new(&SimConfig::for_mode(mode)).unwrap();
+        for (mode, layout) in [
+            (Mode::Planar, HandLayoutKind::Planar),
+            (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+        ] {
+            let scene = Scene::new(&SimConfig::for_layout(mode, layout)).unwrap();
             let JointSensors {
                 angles: q,
                 velocities: qd,

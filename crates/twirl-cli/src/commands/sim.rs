@@ -20,7 +20,7 @@ use twirl_cli::output::OutputFile;
 use twirl_cli::run::config::RunConfig;
 use twirl_cli::run::summary::RunSummary;
 use twirl_cli::run::{Run, RunError, paper_rates_hz};
-use twirl_sim::{BarShape, Mode, SimConfig, TendonConfig};
+use twirl_sim::{BarShape, HandLayoutKind, Mode, SimConfig, TendonConfig};
 
 use crate::error::CliError;
 use crate::figures::{check, friction, print_stdout};
@@ -30,9 +30,28 @@ use crate::figures::{check, friction, print_stdout};
 pub enum ModeArg {
     /// The bar held to the twirling plane: it slides in x-y and turns about z only.
     Planar,
-    /// The bar free in space (yaw out of the plane can happen), Stanford/JPL fingers.
+    /// The bar free in space: yaw out of the plane can happen.
     #[value(name = "3d")]
     ThreeD,
+}
+
+/// `--layout`: the fingers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LayoutArg {
+    /// Three in-plane links per finger, every joint along the bar: the stand-in that twirls.
+    Planar,
+    /// The Stanford/JPL finger, its distal link lying along the bar (3d only).
+    #[value(name = "stanford-jpl")]
+    StanfordJpl,
+}
+
+impl From<LayoutArg> for HandLayoutKind {
+    fn from(l: LayoutArg) -> Self {
+        match l {
+            LayoutArg::Planar => HandLayoutKind::Planar,
+            LayoutArg::StanfordJpl => HandLayoutKind::StanfordJpl,
+        }
+    }
 }
 
 impl From<ModeArg> for Mode {
@@ -85,10 +104,14 @@ pub enum Preset {
 #[command(allow_negative_numbers = true)]
 pub struct SimArgs {
     /// planar: the bar is held to the twirling plane (it slides in x-y and turns about z
-    /// only), three in-plane links per finger. 3d: the bar is free in space, so it can yaw
-    /// out of the plane; Stanford/JPL fingers [default: planar]
+    /// only). 3d: the bar is free in space, so it can yaw out of the plane [default: planar]
     #[arg(long, value_enum)]
     pub mode: Option<ModeArg>,
+    /// The fingers, with that layout's first finger spacing: planar (three in-plane links,
+    /// the stand-in that twirls) or stanford-jpl (3d only: turns the bar one regrasp, then
+    /// its contacts walk off the face) [default: planar]
+    #[arg(long, value_enum)]
+    pub layout: Option<LayoutArg>,
     /// The bar's cross-section [default: hex]
     #[arg(long, value_enum)]
     pub shape: Option<ShapeArg>,
@@ -176,7 +199,11 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
     if let Some(mode) = args.mode {
         let mode = Mode::from(mode);
         config.sim.mode = mode;
-        config.sim.hand.layout = SimConfig::for_mode(mode).hand.layout;
+    }
+    if let Some(layout) = args.layout {
+        let defaults = SimConfig::for_layout(config.sim.mode, layout.into());
+        config.sim.hand.layout = defaults.hand.layout;
+        config.sim.hand.finger_spacing_m = defaults.hand.finger_spacing_m;
     }
     if let Some(shape) = args.shape {
         config.sim.bar.shape = shape.shape();
@@ -271,6 +298,7 @@ fn source(args: &SimArgs) -> String {
         .map_or_else(|| "the defaults".to_owned(), |p| p.display().to_string());
     let flags: Vec<&str> = [
         ("--mode", args.mode.is_some()),
+        ("--layout", args.layout.is_some()),
         ("--shape", args.shape.is_some()),
         ("--mu", !args.mu.is_empty()),
         ("--finger-radius", args.finger_radius.is_some()),
@@ -451,7 +479,6 @@ fn report(args: &SimArgs, summary: &RunSummary, frames: u64) -> Result<(), CliEr
 #[cfg(test)]
 mod tests {
     use clap::Parser;
-    use twirl_sim::HandLayoutKind;
 
     use super::*;
 
@@ -477,6 +504,8 @@ mod tests {
         let c = config(&[
             "--mode",
             "3d",
+            "--layout",
+            "stanford-jpl",
             "--shape",
             "rect",
             "--mu",
@@ -495,6 +524,10 @@ mod tests {
         .unwrap();
         assert_eq!(c.sim.mode, Mode::ThreeD);
         assert_eq!(c.sim.hand.layout, HandLayoutKind::StanfordJpl);
+        assert_eq!(c.sim.hand.finger_spacing_m, 0.012);
+        // --mode alone keeps the layout: the stand-in in both modes.
+        let three_d = config(&["--mode", "3d"]).unwrap();
+        assert_eq!(three_d.sim.hand.layout, HandLayoutKind::Planar);
         assert!(matches!(c.sim.bar.shape, BarShape::Rectangle { .. }));
         assert_eq!(c.sim.hand.friction, [0.4, 0.5, 0.6]);
         assert_eq!(c.sim.hand.fingertip_radius_m, 0.004);

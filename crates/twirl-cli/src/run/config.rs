@@ -257,7 +257,8 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "sim.hand.layout",
         "\"planar\" (three in-plane links, a stand-in that can sweep round the bar) or \
-         \"stanford_jpl\" (the Stanford/JPL finger).",
+         \"stanford_jpl\" (the Stanford/JPL finger along the bar, 3d: it turns one regrasp, \
+         then its contacts walk off the faces).",
     ),
     (
         "sim.hand.friction",
