@@ -226,3 +226,53 @@ fn a_contact_rolled_round_the_stanford_jpl_fingertip_keeps_its_force_direction()
         );
     }
 }
+
+/// The paper's reading of the Land phase (`FixedFinger::P`: H pushes
+/// toward P, which holds; Q a pure force about P) against the default
+/// (`FixedFinger::Q`, the third spike's), three regrasps each.
+///
+/// The paper: "the finger that slips is the one whose force is directed to
+/// the fixed finger". With P fixed that is H, the pusher. Measured, in
+/// planar mode and 3D alike: the bar turns 1.2-1.5 degrees in Land, but no
+/// finger slides more than 0.12 mm; Q, the disturbance, moves most. The
+/// turn is the line contacts rolling and the servo's compliance, not slip,
+/// so this gait does not reproduce the claim under either reading; with Q
+/// fixed (the default), Q slides 0.4-0.7 mm and the pusher stays put
+/// (tests/sim_twirl.rs). Both readings twirl: the paper's completes 12
+/// regrasps too.
+#[test]
+fn under_the_papers_fixed_finger_no_finger_slips_in_land() {
+    use twirl_servo::gait::{FixedFinger, GaitConfig};
+    use twirl_sim::{FailureLimits, Simulation, TwirlController};
+    let config = SimConfig::for_mode(Mode::Planar);
+    let scene = Scene::new(&config).unwrap();
+    let gait = GaitConfig {
+        fixed_finger: FixedFinger::P,
+        ..GaitConfig::default()
+    };
+    let controller = TwirlController::for_scene(&scene, &config, gait, 1e-3).unwrap();
+    let mut sim = Simulation::new(&config, controller, FailureLimits::default()).unwrap();
+    let s = sim.run(5.0, 3);
+    assert_eq!(s.failure, None, "{s:?}");
+    assert_eq!(s.regrasps.len(), 3);
+    let mut roles = gait.first_roles;
+    for r in &s.regrasps {
+        assert!((r.rotation_deg - 60.0).abs() < 10.0, "{r:?}");
+        let l = r.labels.expect("a Land phase");
+        // The paper's labels: H pushes toward the fixed P.
+        assert_eq!((l.pusher, l.fixed), (roles.h, roles.p), "{r:?}");
+        roles = roles.next();
+        assert!(
+            r.slip_phase_rotation_deg > 0.5 && r.slip_phase_rotation_deg < 3.0,
+            "{r:?}"
+        );
+        for f in 0..3 {
+            assert!(
+                r.slide_m[f] < 2e-4,
+                "finger {f} slid {} m: {r:?}",
+                r.slide_m[f]
+            );
+        }
+        assert_eq!(r.slipped_finger, None, "{r:?}");
+    }
+}

@@ -98,8 +98,11 @@
 //! touch, mostly says the same from the measured forces: the pusher
 //! sticks (`Finger1DoesNotSlip`), so there is no Figure 2-3 rotation to
 //! predict. The 60 degrees come from the commanded sweep, not from slip at
-//! a pusher. [`FixedFinger::P`] (the paper's labels) is not yet tried in
-//! the simulator.
+//! a pusher. With [`FixedFinger::P`] (the paper's labels: H pushes toward
+//! the fixed P) the simulator twirls as well (12 regrasps, planar and
+//! 3D), and the bar again turns 1.2-1.5 degrees in Land, but no finger
+//! slides more than 0.12 mm: the turn is rolling and compliance, not
+//! slip (twirl's `tests/sim_claims.rs`).
 //!
 //! # Transitions
 //!
