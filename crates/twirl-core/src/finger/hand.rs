@@ -70,6 +70,25 @@ impl HandGeometry {
     }
 }
 
+/// The checks every pinch layout makes of its bar size (> 0), finger
+/// spacing (>= 0) and contact height (finite), naming the field.
+pub(super) fn check_pinch(
+    bar_across_flats: f32,
+    finger_spacing: f32,
+    contact_height: f32,
+) -> Result<(), GeometryError> {
+    check_ranges(&[
+        (
+            "bar_across_flats",
+            bar_across_flats,
+            f32::MIN_POSITIVE,
+            f32::MAX,
+        ),
+        ("finger_spacing", finger_spacing, 0.0, f32::MAX),
+        ("contact_height", contact_height, f32::MIN, f32::MAX),
+    ])
+}
+
 /// Contacts on the bar's parallel faces: the thumb centred on the -y face,
 /// fingers 2 and 3 at -x and +x on the +y face; returned with the faces'
 /// inward normals.
@@ -134,22 +153,17 @@ impl StanfordJplHandLayout {
     /// negative spacing, a tilt outside (0, pi/2], or a finger that
     /// [`FingerGeometry::stanford_jpl`] rejects.
     pub fn hand(&self) -> Result<HandGeometry, GeometryError> {
-        check_ranges(&[
-            (
-                "bar_across_flats",
-                self.bar_across_flats,
-                f32::MIN_POSITIVE,
-                f32::MAX,
-            ),
-            ("finger_spacing", self.finger_spacing, 0.0, f32::MAX),
-            (
-                "middle_link_tilt",
-                self.middle_link_tilt,
-                1e-3,
-                core::f32::consts::FRAC_PI_2,
-            ),
-            ("contact_height", self.contact_height, f32::MIN, f32::MAX),
-        ])?;
+        check_pinch(
+            self.bar_across_flats,
+            self.finger_spacing,
+            self.contact_height,
+        )?;
+        check_ranges(&[(
+            "middle_link_tilt",
+            self.middle_link_tilt,
+            1e-3,
+            core::f32::consts::FRAC_PI_2,
+        )])?;
         let hand = self.build();
         for finger in &hand.fingers {
             FingerGeometry::stanford_jpl(
@@ -245,14 +259,8 @@ impl PlanarHandLayout {
             ("base_angles[0]", b0, f32::MIN, f32::MAX),
             ("base_angles[1]", b1, f32::MIN, f32::MAX),
             ("base_angles[2]", b2, f32::MIN, f32::MAX),
-            (
-                "bar_across_flats",
-                self.bar_across_flats,
-                f32::MIN_POSITIVE,
-                f32::MAX,
-            ),
-            ("finger_spacing", self.finger_spacing, 0.0, f32::MAX),
         ])?;
+        check_pinch(self.bar_across_flats, self.finger_spacing, 0.0)?;
         let hand = self.build();
         for finger in &hand.fingers {
             FingerGeometry::planar(finger.base_position, finger.base_rotation, &self.dimensions)?;

@@ -20,7 +20,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use super::error::{GeometryError, InverseKinematicsError, Layout};
 use super::geometry::{FingerGeometry, Joint, check_ranges};
-use super::hand::{HandGeometry, pinch_contacts};
+use super::hand::{HandGeometry, check_pinch, pinch_contacts};
 use super::inverse::{ElbowBranch, PARALLEL_TOLERANCE};
 use crate::finite::check_vector;
 use crate::trig::sin_cos;
@@ -242,7 +242,11 @@ pub struct AxialHandLayout {
     pub dimensions: StanfordJplDimensions,
     /// Bar size across flats: 0.04 m.
     pub bar_across_flats: f32,
-    /// Centre distance of fingers 2 and 3 along their face: 0.012 m.
+    /// Centre distance of fingers 2 and 3 along their face: 0.012 m. It
+    /// sets the nominal contacts, and from them each finger's base height
+    /// along the bar and its joint 1 zero; the joint 1 axes themselves
+    /// (`base_offsets`, `base_angles`) are the hand's and stay 10.5 mm
+    /// apart whatever the grasp's spacing.
     pub finger_spacing: f32,
     /// Height of the nominal contacts along the bar, m: 0 (the bar's
     /// middle).
@@ -292,16 +296,11 @@ impl AxialHandLayout {
     /// contact out of the middle link's reach (`dimensions.middle_length`),
     /// or a finger [`FingerGeometry::stanford_jpl`] rejects.
     pub fn hand(&self) -> Result<HandGeometry, GeometryError> {
-        check_ranges(&[
-            (
-                "bar_across_flats",
-                self.bar_across_flats,
-                f32::MIN_POSITIVE,
-                f32::MAX,
-            ),
-            ("finger_spacing", self.finger_spacing, 0.0, f32::MAX),
-            ("contact_height", self.contact_height, f32::MIN, f32::MAX),
-        ])?;
+        check_pinch(
+            self.bar_across_flats,
+            self.finger_spacing,
+            self.contact_height,
+        )?;
         for i in 0..3 {
             check_ranges(&[
                 (END_FIELDS[i], self.ends[i], -1.0, 1.0),
