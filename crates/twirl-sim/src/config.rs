@@ -133,7 +133,11 @@ pub struct HandConfig {
     /// grasp, m. Planar default 10.5 mm: the gait's pattern repeats only
     /// if the pair's spacing equals what the contacts creep apart in one
     /// regrasp (about 5 mm each, measured), and 12 mm put the landing
-    /// finger on the face's corner. 3D keeps 12 mm.
+    /// finger on the face's corner. The Stanford/JPL layout keeps 12 mm;
+    /// there it moves fingers 1 and 2's first contacts and postures, while
+    /// their joint 1 axes, the hand's, stay 10.5 mm apart (twirl-core's
+    /// `AxialHandLayout`). A spacing that puts a fingertip off its face, or
+    /// two fingertips into each other, is refused.
     pub finger_spacing_m: f32,
     /// Which way the fingers' elbows bend in the initial posture.
     pub elbow: crate::hand_setup::Elbow,

@@ -120,23 +120,48 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         );
         normals[i] = Vector3::new(face.inward_normal[0], face.inward_normal[1], 0.0);
     }
+    // The field to blame for finger j's first contact: its own placement
+    // when given or offset, else the nominal pinch's spacing.
+    let blame = |j: usize| {
+        if h.contacts.is_some() {
+            (field(j), format!("{:?}", placements[j]))
+        } else if h.placement_offset_m[j] != [0.0; 3] {
+            (field(j), format!("{:?}", h.placement_offset_m[j]))
+        } else {
+            (
+                "hand.finger_spacing_m".to_string(),
+                h.finger_spacing_m.to_string(),
+            )
+        }
+    };
+    // The nominal pinch must leave each fingertip on its face (given
+    // contacts are checked by `validate_fields`).
+    if h.contacts.is_none() {
+        for (j, p) in placements.iter().enumerate() {
+            let half = 0.5 * section.face(p.face).length;
+            if p.along_m.abs() >= half {
+                return Err(ConfigError::new(
+                    "hand.finger_spacing_m",
+                    h.finger_spacing_m,
+                    format!(
+                        "finger {j}'s contact would sit {:.4} m from its face's middle, \
+                         off the face ({half:.4} m each side)",
+                        p.along_m.abs()
+                    ),
+                ));
+            }
+        }
+    }
     // Two fingertips closer than their diameter would start inside each
     // other.
     for i in 0..3 {
         for j in i + 1..3 {
             let gap = (contacts[i] - contacts[j]).norm();
             if gap < 2.0 * h.fingertip_radius_m {
+                let (field, value) = blame(j);
                 return Err(ConfigError::new(
-                    if h.contacts.is_some() {
-                        field(j)
-                    } else {
-                        "hand.finger_spacing_m".into()
-                    },
-                    if h.contacts.is_some() {
-                        format!("{:?}", placements[j])
-                    } else {
-                        h.finger_spacing_m.to_string()
-                    },
+                    field,
+                    value,
                     format!(
                         "fingertips {i} and {j} would overlap: contacts {gap:.4} m apart, fingertips {} m across",
                         2.0 * h.fingertip_radius_m
@@ -313,6 +338,56 @@ mod tests {
     }
 
     #[test]
+    fn a_spacing_off_the_face_or_an_offset_into_a_neighbour_is_named() {
+        for layout in [HandLayoutKind::Planar, HandLayoutKind::StanfordJpl] {
+            // The hexagon's faces are 23.1 mm long: 24 mm apart puts both
+            // fingers past their corners.
+            let mut c = SimConfig::for_layout(Mode::ThreeD, layout);
+            c.hand.finger_spacing_m = 0.024;
+            let e = setup(&c).unwrap_err();
+            assert_eq!(
+                (e.field.as_str(), e.value.as_str()),
+                ("hand.finger_spacing_m", "0.024")
+            );
+            assert!(e.reason.contains("off the face"), "{e}");
+            // Finger 2 moved onto finger 1: its offset is to blame, not the
+            // spacing.
+            let mut c = SimConfig::for_layout(Mode::ThreeD, layout);
+            c.hand.placement_offset_m[2][0] = -0.003;
+            let e = setup(&c).unwrap_err();
+            assert_eq!(e.field, "hand.placement_offset_m[2]", "{e}");
+            assert!(e.reason.contains("overlap"), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_stanford_jpl_hand_follows_the_finger_spacing() {
+        // The spacing moves fingers 1 and 2's first contacts and postures
+        // (the joint 1 axes are the hand's and stay put); the thumb's stay.
+        let at = |spacing: f32| {
+            let mut c = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+            c.hand.finger_spacing_m = spacing;
+            setup(&c).unwrap()
+        };
+        for spacing in [0.0105, 0.012, 0.016] {
+            let s = at(spacing);
+            let apart = s.contacts[2] - s.contacts[1];
+            assert!((apart.x - spacing).abs() < 1e-6, "{spacing}: {apart:?}");
+            assert!(apart.y.abs() < 1e-6 && apart.z.abs() < 1e-6, "{apart:?}");
+        }
+        let (a, b) = (at(0.0105), at(0.012));
+        assert_eq!(a.contacts[0], b.contacts[0]);
+        assert_eq!(a.initial_joint_angles[0], b.initial_joint_angles[0]);
+        for f in [1, 2] {
+            assert_ne!(a.initial_joint_angles[f], b.initial_joint_angles[f]);
+            let (ga, gb) = (&a.geometry.fingers[f], &b.geometry.fingers[f]);
+            let axis =
+                |g: &twirl_core::finger::FingerGeometry| (g.base_position.x, g.base_position.y);
+            assert_eq!(axis(ga), axis(gb), "finger {f}'s joint 1 axis moved");
+        }
+    }
+
+    #[test]
     fn placement_noise_follows_the_seed() {
         let mut c = SimConfig::default();
         c.hand.placement_noise_m = 0.0003;
@@ -345,9 +420,19 @@ mod sector_tests {
     /// Half the width of each finger's sector about its centre, rad: 85
     /// degrees, past the third planar spike's widest (167 degrees).
     const HALF_SECTOR: f32 = 85.0 * core::f32::consts::PI / 180.0;
-    /// Two fingertips sharing a face sit 12 mm apart: 27 degrees round a
-    /// 25 mm circle.
-    const MIN_SEPARATION: f32 = 27.0 * core::f32::consts::PI / 180.0;
+    /// The finger spacings checked: the planar default, 3D's, and wider.
+    const SPACINGS: [f32; 3] = [0.0105, 0.012, 0.016];
+
+    /// The 3D hand built for `spacing`, with the least angle round the bar
+    /// between two fingertips sharing a face (12 mm: 27 degrees round the
+    /// 25 mm circle of the fingertips' axes).
+    fn hand_at(spacing: f32) -> (SimConfig, HandSetup, f32) {
+        let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+        config.hand.finger_spacing_m = spacing;
+        let section = config.validate_fields().unwrap();
+        let s = hand_setup(&config, &section).unwrap();
+        (config, s, 2.0 * (0.5 * spacing / 0.025).asin())
+    }
 
     /// A link as a capsule: its two ends and radius.
     type Capsule = (Vector3<f32>, Vector3<f32>, f32);
@@ -412,9 +497,13 @@ mod sector_tests {
 
     #[test]
     fn every_fingertip_lies_flat_through_its_sector_clear_of_the_bar() {
-        let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
-        let section = config.validate_fields().unwrap();
-        let s = hand_setup(&config, &section).unwrap();
+        for spacing in SPACINGS {
+            fingertips_lie_flat_clear_of_the_bar(spacing);
+        }
+    }
+
+    fn fingertips_lie_flat_clear_of_the_bar(spacing: f32) {
+        let (config, s, _) = hand_at(spacing);
         let half_length = 0.5 * config.bar.length_m;
         let centres = AxialHandLayout::default().base_angles;
         let mut max_height = 0.0_f32;
@@ -448,17 +537,24 @@ mod sector_tests {
                 }
             }
         }
-        eprintln!("largest contact height {:.2} mm", max_height * 1e3);
+        eprintln!(
+            "spacing {spacing}: largest contact height {:.2} mm",
+            max_height * 1e3
+        );
     }
 
     #[test]
     fn fingers_keep_clear_of_each_other_in_any_order_the_gait_keeps() {
+        for spacing in SPACINGS {
+            fingers_keep_clear(spacing);
+        }
+    }
+
+    fn fingers_keep_clear(spacing: f32) {
         // The gait keeps the fingertips' cyclic order round the bar (finger
         // 3, finger 2, thumb, counter-clockwise) and at least one finger
         // spacing apart: check every such pair of postures in the sectors.
-        let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
-        let section = config.validate_fields().unwrap();
-        let s = hand_setup(&config, &section).unwrap();
+        let (_, s, min_separation) = hand_at(spacing);
         let centres = AxialHandLayout::default().base_angles;
         let angles = |f: usize| (-17..=17).map(move |k| centres[f] + HALF_SECTOR * k as f32 / 17.0);
         let ccw = |from: f32, to: f32| (to - from).rem_euclid(core::f32::consts::TAU);
@@ -469,8 +565,8 @@ mod sector_tests {
                 for b in angles(ahead) {
                     let gap_ccw = ccw(a, b);
                     // The third finger must fit between them the other way.
-                    if gap_ccw < MIN_SEPARATION
-                        || core::f32::consts::TAU - gap_ccw < 2.0 * MIN_SEPARATION
+                    if gap_ccw < min_separation
+                        || core::f32::consts::TAU - gap_ccw < 2.0 * min_separation
                     {
                         continue;
                     }
@@ -484,7 +580,7 @@ mod sector_tests {
                                     closest = closest.min(g);
                                     assert!(
                                         g > 0.001,
-                                        "fingers {behind} at {:.0} and {ahead} at {:.0} deg: gap {g}",
+                                        "spacing {spacing}: fingers {behind} at {:.0} and {ahead} at {:.0} deg: gap {g}",
                                         a.to_degrees(),
                                         b.to_degrees()
                                     );
@@ -495,6 +591,9 @@ mod sector_tests {
                 }
             }
         }
-        eprintln!("closest links of two fingers {:.2} mm", closest * 1e3);
+        eprintln!(
+            "spacing {spacing}: closest links of two fingers {:.2} mm",
+            closest * 1e3
+        );
     }
 }
