@@ -3,6 +3,7 @@
 use twirl_servo::gait::GaitConfig;
 use twirl_sim::{
     FailureLimits, FailureMode, Mode, Scene, SimConfig, Simulation, Summary, TwirlController,
+    WRONG_FACE_DEG,
 };
 
 fn twirl(config: &SimConfig, gait: GaitConfig, seconds: f64, regrasps: usize) -> Summary {
@@ -84,8 +85,8 @@ fn a_thumb_placed_2_mm_off_nominal_leaves_an_error_that_does_not_grow() {
     // largest contact offset is 2.1 mm over regrasps 1-3 and 1.6 mm over
     // 7-9 with the thumb 2 mm forward (2.0 and 1.3 mm with it 2 mm back):
     // it shrinks a little, it does not grow. Not every finger is as
-    // forgiving: finger 1 placed 2 mm back walks onto a corner by regrasp
-    // 12 (see the failure sweep).
+    // forgiving: finger 1 placed 2 mm back meets a landing finger on the
+    // next face in regrasp 12 (see the failure sweep).
     let nominal = twirl(
         &SimConfig::for_mode(Mode::Planar),
         GaitConfig::default(),
@@ -108,38 +109,55 @@ fn a_thumb_placed_2_mm_off_nominal_leaves_an_error_that_does_not_grow() {
 }
 
 #[test]
-fn placement_error_and_unequal_friction_fail_as_named() {
-    // A small sweep over the failure modes asked for on purpose. Measured
-    // over 12 regrasps: unequal friction (0.2/0.5/0.8, 0.4/0.5/0.6 and the
-    // reverse, each finger alone at 0.3) never failed: the sweep turns the
-    // bar by command and the contacts that slide carry little load. A
-    // placement error did: finger 1 placed 3 mm back dropped the bar in
-    // regrasp 7 (2 mm back: regrasp 12; the thumb 4 mm back: regrasp 12),
-    // each time after a contact walked onto a corner and the bar slid off
-    // more than 15 mm.
-    let cases: [(&str, [f32; 3], f32, Option<FailureMode>); 2] = [
-        ("friction 0.2/0.5/0.8", [0.2, 0.5, 0.8], 0.0, None),
-        (
-            "finger 1 placed 3 mm back",
-            [0.5; 3],
-            -0.003,
-            Some(FailureMode::Dropped),
-        ),
-    ];
-    for (name, friction, offset, expected) in cases {
+fn placement_error_fails_by_collision_unequal_friction_does_not() {
+    // Failure modes on purpose, swept (README, "Failure sweep"). A
+    // fingertip placed 3-4 mm off its nominal contact leaves the bar
+    // translating a few mm each regrasp until a landing finger meets it on
+    // the next face instead of the pinched pair: the paper's "translation
+    // of the bar so that it collides with the finger at an inappropriate
+    // location", named collision some 0.7 s before the bar, forced out of
+    // the grasp, is 15 mm off. Unequal friction, from 0.05 to 1.0 in any
+    // finger, never failed: the sweep turns the bar by command.
+    let limits = FailureLimits {
+        jam_time_s: 3.0,
+        wrong_face_deg: WRONG_FACE_DEG,
+        ..FailureLimits::default()
+    };
+    let run = |friction: [f32; 3], finger: usize, offset_m: f32, seconds: f64, regrasps| {
         let mut config = SimConfig::for_mode(Mode::Planar);
         config.hand.friction = friction;
-        config.hand.placement_offset_m[1][0] = offset;
-        let s = twirl(&config, GaitConfig::default(), 9.0, 7);
-        assert_eq!(
-            s.failure.as_ref().map(|f| f.mode),
-            expected,
-            "{name}: {s:?}"
+        config.hand.placement_offset_m[finger][0] = offset_m;
+        let scene = Scene::new(&config).unwrap();
+        let controller =
+            TwirlController::for_scene(&scene, &config, GaitConfig::default(), 1e-3).unwrap();
+        Simulation::new(&config, controller, limits)
+            .unwrap()
+            .run(seconds, regrasps)
+    };
+    // (what, finger, offset, the regrasps completed before the collision):
+    // measured 1, 5 and 4.
+    let cases = [
+        ("finger 1 placed 4 mm back", 1, -0.004, 1..=2),
+        ("finger 1 placed 3 mm back", 1, -0.003, 4..=6),
+        ("the thumb placed 4 mm forward", 0, 0.004, 3..=5),
+    ];
+    for (name, finger, offset, completed) in cases {
+        let s = run([0.5; 3], finger, offset, 7.0, 12);
+        let f = s
+            .failure
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: {s:?}"));
+        assert_eq!(f.mode, FailureMode::Collision, "{name}: {f}");
+        assert!(completed.contains(&s.regrasps.len()), "{name}: {s:?}");
+        // A fingertip on the next face, not a link, and the bar translated
+        // but still inside the grasp.
+        assert!(f.detail.contains("off the faces first held"), "{name}: {f}");
+        assert!(
+            s.translation_m > 1e-3 && s.translation_m < 0.01,
+            "{name}: {f}"
         );
-        if expected.is_none() {
-            assert_eq!(s.regrasps.len(), 7, "{name}");
-        } else {
-            assert!(s.regrasps.len() >= 4, "{name}: failed early: {s:?}");
-        }
     }
+    let s = run([0.2, 0.5, 0.8], 1, 0.0, 8.0, 6);
+    assert_eq!(s.failure, None, "{s:?}");
+    assert_eq!(s.regrasps.len(), 6);
 }

@@ -1,9 +1,27 @@
 //! Failure detection from ground truth, named as the paper names its
 //! failures: the run stops cleanly at the first one.
+//!
+//! The paper's second failure (section 3): "translation of the bar so that
+//! it collides with the finger at an inappropriate location, which can
+//! force the object out of the grasp". [`FailureMode::Collision`] is that
+//! meeting, seen two ways: the bar pushing on a finger's links 1 or 2, or a
+//! fingertip pushing on the bar at a face it was never meant to touch. The
+//! gait hands one pair of parallel faces from finger to finger for good
+//! (FACTS.md), so the faces the fingers hold at the start are the only
+//! right places; a fingertip whose contact normal, in the bar's frame,
+//! stays more than [`FailureLimits::wrong_face_deg`] from every one of them
+//! (and their opposites) has met a corner or the next face. Measured in
+//! planar mode (README, failure sweep): each run that ended with the bar
+//! more than 15 mm off had first had the landing finger on the next face,
+//! 47-51 degrees off, 0.7-0.8 s before; without this check those runs are
+//! named "dropped", the consequence rather than the cause. The check is off
+//! in [`FailureLimits::default`] (see its field) and on in the CLI.
 
 use core::fmt;
 
 use serde::{Deserialize, Serialize};
+
+use nalgebra::Vector3;
 
 use crate::bar_truth::BarTracker;
 use crate::contact_truth::FingerContact;
@@ -19,8 +37,9 @@ pub enum FailureMode {
     /// The bar's long axis tilted off the twirl axis past the threshold
     /// (3D).
     Yaw,
-    /// The bar pushed into a finger at the wrong place (a link other than
-    /// the fingertip).
+    /// The bar met a finger at the wrong place: on a link other than the
+    /// fingertip, or on a face other than those first held (see the module
+    /// docs).
     Collision,
     /// No rotation progress for the set time.
     Jammed,
@@ -57,6 +76,12 @@ impl fmt::Display for Failure {
     }
 }
 
+/// A threshold for [`FailureLimits::wrong_face_deg`], degrees: a
+/// hexagon's next face is 60 away, and a fingertip riding over a corner
+/// passed through up to 35 for a few steps in planar runs that went on
+/// fine.
+pub const WRONG_FACE_DEG: f32 = 40.0;
+
 /// Thresholds of [`FailureMonitor`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -68,8 +93,17 @@ pub struct FailureLimits {
     pub drop_distance_m: f32,
     /// Tilt of the long axis counted as yaw, degrees.
     pub yaw_deg: f32,
-    /// Force on a finger's links 1 or 2 counted as collision, N.
+    /// Force on a finger's links 1 or 2, or of a fingertip on a wrong
+    /// face, counted as collision, N.
     pub collision_force_n: f32,
+    /// How far a fingertip's contact normal (bar frame) may stay from every
+    /// face first held before it counts as a collision, degrees (0: never).
+    /// [`WRONG_FACE_DEG`] suits the hexagon. Off by default, like the jam
+    /// check, so that runs and tests judged before it existed are judged
+    /// the same; the CLI and the planar failure sweep turn it on.
+    pub wrong_face_deg: f32,
+    /// How long a fingertip may push on a wrong face before it counts, s.
+    pub wrong_face_grace_s: f64,
     /// Time without rotation progress counted as jammed, s (0: never).
     pub jam_time_s: f64,
     /// Rotation that counts as progress within `jam_time_s`, degrees.
@@ -85,6 +119,8 @@ impl Default for FailureLimits {
             drop_distance_m: 0.015,
             yaw_deg: 10.0,
             collision_force_n: 0.05,
+            wrong_face_deg: 0.0,
+            wrong_face_grace_s: 0.05,
             jam_time_s: 0.0,
             jam_progress_deg: 2.0,
             diverged_speed_m_s: 5.0,
@@ -99,6 +135,9 @@ pub struct FailureMonitor {
     pub limits: FailureLimits,
     few_contacts_since: Option<f64>,
     progress_mark: (f64, f64),
+    /// Inward normals (bar frame) of the faces first held.
+    held_normals: Vec<Vector3<f32>>,
+    wrong_face_since: [Option<f64>; 3],
 }
 
 impl FailureMonitor {
@@ -108,6 +147,8 @@ impl FailureMonitor {
             limits,
             few_contacts_since: None,
             progress_mark: (0.0, 0.0),
+            held_normals: Vec::new(),
+            wrong_face_since: [None; 3],
         }
     }
 
@@ -147,6 +188,18 @@ impl FailureMonitor {
                 format!("bar against finger {f}'s links with {:.3} N", c.link_force),
             );
         }
+        if let Some((f, off_deg, force)) = self.wrong_face(time_s, pose, contacts) {
+            let moved = (pose.position - tracker.start()).norm();
+            return fail(
+                FailureMode::Collision,
+                format!(
+                    "finger {f} pushes {force:.2} N on the bar {off_deg:.0} degrees off the faces \
+                     first held (a corner or the next face), the bar {:.1} mm from its start",
+                    moved * 1e3
+                ),
+            );
+        }
+        let l = &self.limits;
         let tilt = tracker.max_tilt().to_degrees();
         if tilt > l.yaw_deg {
             return fail(
@@ -186,6 +239,48 @@ impl FailureMonitor {
                         l.jam_progress_deg, l.jam_time_s
                     ),
                 );
+            }
+        }
+        None
+    }
+
+    /// A fingertip pushing, for longer than the grace, on a face other than
+    /// those held at the first check where two or more fingers touched:
+    /// (finger, degrees off the nearest face held, its normal force in N).
+    fn wrong_face(
+        &mut self,
+        time_s: f64,
+        pose: &BarPose,
+        contacts: &[FingerContact; 3],
+    ) -> Option<(usize, f32, f32)> {
+        let l = &self.limits;
+        if l.wrong_face_deg <= 0.0 {
+            return None;
+        }
+        let pushing = |c: &&FingerContact| c.touching && c.normal_force > l.collision_force_n;
+        let in_bar = |c: &FingerContact| pose.rotation.inverse() * c.normal;
+        if self.held_normals.is_empty() {
+            if contacts.iter().filter(pushing).count() >= 2 {
+                self.held_normals = contacts.iter().filter(pushing).map(in_bar).collect();
+            }
+            return None;
+        }
+        let cos_limit = l.wrong_face_deg.to_radians().cos();
+        for (f, c) in contacts.iter().enumerate() {
+            let normal = in_bar(c);
+            let best = self
+                .held_normals
+                .iter()
+                .map(|n| n.dot(&normal).abs())
+                .fold(0.0, f32::max);
+            if !pushing(&c) || best >= cos_limit {
+                self.wrong_face_since[f] = None;
+                continue;
+            }
+            let since = *self.wrong_face_since[f].get_or_insert(time_s);
+            if time_s - since > l.wrong_face_grace_s {
+                let off = best.clamp(0.0, 1.0).acos().to_degrees();
+                return Some((f, off, c.normal_force));
             }
         }
         None
@@ -265,6 +360,57 @@ mod tests {
             m.check(0.0, &fast, &touching(3), &tracker).unwrap().mode,
             FailureMode::Diverged
         );
+    }
+
+    /// The pinch of the hand's start: the thumb on the -y face pushing +y,
+    /// fingers 1 and 2 on the +y face, all turned with the bar by `turn`.
+    fn pinch(turn: &Rotation3<f32>) -> [FingerContact; 3] {
+        let mut c = touching(3);
+        for (k, n) in c.iter_mut().zip([1.0, -1.0, -1.0]) {
+            k.normal = turn * Vector3::new(0.0, n, 0.0);
+            k.normal_force = 1.0;
+        }
+        c
+    }
+
+    #[test]
+    fn a_fingertip_on_a_face_not_first_held_is_a_collision_after_the_grace() {
+        let turn = |deg: f32| Rotation3::from_axis_angle(&Vector3::z_axis(), deg.to_radians());
+        let on = FailureLimits {
+            wrong_face_deg: WRONG_FACE_DEG,
+            ..FailureLimits::default()
+        };
+        let mut m = FailureMonitor::new(on);
+        let start = pose(Vector3::zeros(), Rotation3::identity());
+        let tracker = BarTracker::new(&start);
+        assert_eq!(m.check(0.0, &start, &pinch(&turn(0.0)), &tracker), None);
+        // The bar turned 120 degrees with the fingers still on the faces
+        // first held (in the bar's frame): fine; a corner's 30 degrees too.
+        let turned = pose(Vector3::zeros(), turn(120.0));
+        let mut c = pinch(&turn(120.0));
+        c[1].normal = turn(150.0) * Vector3::new(0.0, -1.0, 0.0);
+        for k in 0..100 {
+            assert_eq!(m.check(0.01 * f64::from(k), &turned, &c, &tracker), None);
+        }
+        // Finger 1 on the next face (60 degrees on): within the grace it
+        // may pass, beyond it is named, with how far the bar moved.
+        c[1].normal = turn(180.0) * Vector3::new(0.0, -1.0, 0.0);
+        assert_eq!(m.check(1.0, &turned, &c, &tracker), None);
+        assert_eq!(m.check(1.04, &turned, &c, &tracker), None);
+        let f = m.check(1.06, &turned, &c, &tracker).unwrap();
+        assert_eq!(f.mode, FailureMode::Collision);
+        assert!(f.detail.starts_with("finger 1 pushes 1.00 N"), "{f}");
+        assert!(f.detail.contains("60 degrees off"), "{f}");
+        // Off by default.
+        let mut m = FailureMonitor::new(FailureLimits::default());
+        m.check(0.0, &start, &pinch(&turn(0.0)), &tracker);
+        assert_eq!(m.check(2.0, &turned, &c, &tracker), None);
+        // A finger barely touching there is not pushing the bar.
+        let mut m = FailureMonitor::new(on);
+        m.check(0.0, &start, &pinch(&turn(0.0)), &tracker);
+        c[1].normal_force = 0.01;
+        assert_eq!(m.check(1.0, &turned, &c, &tracker), None);
+        assert_eq!(m.check(2.0, &turned, &c, &tracker), None);
     }
 
     #[test]

@@ -29,7 +29,7 @@ pub use config::{
 };
 pub use config_error::ConfigError;
 pub use contact_truth::FingerContact;
-pub use failure::{Failure, FailureLimits, FailureMode, FailureMonitor};
+pub use failure::{Failure, FailureLimits, FailureMode, FailureMonitor, WRONG_FACE_DEG};
 pub use hand_setup::{Elbow, HandSetup};
 pub use hold::{PinchGains, PinchHold};
 pub use line_contact::LineContactGains;

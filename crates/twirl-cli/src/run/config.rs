@@ -17,7 +17,7 @@
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
-use twirl_sim::{FailureLimits, SimConfig};
+use twirl_sim::{FailureLimits, SimConfig, WRONG_FACE_DEG};
 
 /// How a run is driven and recorded.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,6 +67,9 @@ impl Default for RunConfig {
                 // twirl-sim leaves the jam check off; a command-line run should end when the
                 // bar stops turning, as the simulator's own twirl tests do.
                 jam_time_s: 3.0,
+                // Likewise the wrong-face collision: the bar met by a landing finger on the
+                // next face is the paper's "translation ... collides with the finger".
+                wrong_face_deg: WRONG_FACE_DEG,
                 ..FailureLimits::default()
             },
             sim: SimConfig::default(),
@@ -192,7 +195,15 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "failure.collision_force_n",
-        "collision: force of the bar on a finger's links 1 or 2, N.",
+        "collision: force of the bar on a finger's links 1 or 2, or of a fingertip on a wrong face, N.",
+    ),
+    (
+        "failure.wrong_face_deg",
+        "collision: a fingertip's contact normal this far from every face first held, degrees (0: never).",
+    ),
+    (
+        "failure.wrong_face_grace_s",
+        "collision: how long a fingertip may push on a wrong face, s.",
     ),
     (
         "failure.jam_time_s",
