@@ -2,9 +2,10 @@
 //! eq 20), the contact-force readout agrees with statics, and a run is
 //! bit-for-bit repeatable.
 
-use twirl_sim::{
-    BarTracker, ContactPlacement, HandLayoutKind, Mode, PinchGains, PinchHold, Scene, SimConfig,
-};
+mod support;
+
+use support::two_finger_pinch;
+use twirl_sim::{BarTracker, HandLayoutKind, Mode, PinchGains, PinchHold, Scene, SimConfig};
 
 /// Runs the pinch for `steps`, returning the scene, the tracker and the
 /// bar's (x, y, z, twist) after every step as raw bits.
@@ -98,39 +99,6 @@ fn same_config_and_seed_give_bit_identical_runs() {
     config.seed = 43;
     let (_, _, c) = run_hold(&config, PinchGains::default(), 300);
     assert_ne!(a, c, "a different seed places the fingers differently");
-}
-
-/// Thumb and finger 2 opposed on one line; finger 3 parked 10 mm off the
-/// bar, held in place by stiffness. The thumb also springs along its
-/// normal: a pure-force pinch is neutral along its own axis and would
-/// wander; with the spring, equilibrium still demands equal forces, so
-/// finger 2's commanded 1 N is what both must read.
-fn two_finger_pinch(mode: Mode, layout: HandLayoutKind) -> (SimConfig, PinchGains) {
-    let mut config = SimConfig::for_layout(mode, layout);
-    config.hand.contacts = Some([
-        ContactPlacement {
-            face: 0,
-            along_m: 0.0,
-            z_m: 0.0,
-        },
-        ContactPlacement {
-            face: 3,
-            along_m: 0.0,
-            z_m: 0.0,
-        },
-        ContactPlacement {
-            face: 3,
-            along_m: -0.007,
-            z_m: 0.0,
-        },
-    ]);
-    config.hand.placement_offset_m[2] = [0.0, 0.01, 0.0];
-    let gains = PinchGains {
-        normal_force: [1.0, 1.0, 0.0],
-        normal_stiffness: [100.0, 0.0, 200.0],
-        ..PinchGains::default()
-    };
-    (config, gains)
 }
 
 #[test]

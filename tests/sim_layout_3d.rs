@@ -2,10 +2,12 @@
 //! hold the bar against a twisting moment about the pinch axis, a point
 //! pinch lets it yaw (the paper's failure, section 3).
 
+mod support;
+
 use nalgebra::Vector3;
+use support::two_finger_pinch;
 use twirl_sim::{
-    BarTracker, ContactPlacement, FingertipShape, HandLayoutKind, Mode, PinchGains, PinchHold,
-    Scene, SimConfig,
+    BarTracker, FingertipShape, HandLayoutKind, Mode, PinchGains, PinchHold, Scene, SimConfig,
 };
 
 /// A moment about the pinch axis (world y, thumb on -y, fingers on +y), N m:
@@ -30,25 +32,6 @@ fn hold(config: &SimConfig, shape: FingertipShape, gains: PinchGains, steps: usi
     tracker
 }
 
-/// Thumb and finger 2 opposed across the bar's middle, finger 3 parked
-/// 10 mm off the bar (the same pinch as tests/sim_hold.rs).
-fn two_finger_pinch() -> (SimConfig, PinchGains) {
-    let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
-    let on = |face, along_m| ContactPlacement {
-        face,
-        along_m,
-        z_m: 0.0,
-    };
-    config.hand.contacts = Some([on(0, 0.0), on(3, 0.0), on(3, -0.007)]);
-    config.hand.placement_offset_m[2] = [0.0, 0.01, 0.0];
-    let gains = PinchGains {
-        normal_force: [1.0, 1.0, 0.0],
-        normal_stiffness: [100.0, 0.0, 200.0],
-        ..PinchGains::default()
-    };
-    (config, gains)
-}
-
 #[test]
 fn three_line_contacts_hold_the_bar_against_a_twist() {
     let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
@@ -64,7 +47,7 @@ fn three_line_contacts_hold_the_bar_against_a_twist() {
 
 #[test]
 fn a_two_finger_line_pinch_holds_the_bar_against_a_twist() {
-    let (config, gains) = two_finger_pinch();
+    let (config, gains) = two_finger_pinch(Mode::ThreeD, HandLayoutKind::StanfordJpl);
     let t = hold(&config, FingertipShape::Line, gains, 600);
     let tilt = t.max_tilt().to_degrees();
     assert!(tilt < 0.5, "yawed {tilt} degrees");
@@ -74,7 +57,7 @@ fn a_two_finger_line_pinch_holds_the_bar_against_a_twist() {
 fn a_two_finger_point_pinch_lets_the_bar_yaw() {
     // The same pinch with ball fingertips: two points carry no moment
     // about the line between them, and the bar turns out of the plane.
-    let (config, gains) = two_finger_pinch();
+    let (config, gains) = two_finger_pinch(Mode::ThreeD, HandLayoutKind::StanfordJpl);
     let t = hold(&config, FingertipShape::Point, gains, 400);
     let tilt = t.max_tilt().to_degrees();
     assert!(tilt > 10.0, "yawed only {tilt} degrees");

@@ -188,45 +188,28 @@ mod tests {
     #[test]
     fn each_bad_field_is_named_with_its_value() {
         type Edit = fn(&mut TendonConfig);
-        let cases: Vec<(Edit, &str, &str)> = vec![
-            (|t| t.kp = -1.0, "hand.tendons.kp", "-1"),
-            (
-                |t| t.pulley_radii_m[1] = 0.0,
-                "hand.tendons.pulley_radii_m[1]",
-                "0",
-            ),
-            (
-                |t| t.min_tension_n = -1.0,
-                "hand.tendons.min_tension_n",
-                "-1",
-            ),
-            (
-                |t| t.max_tension_n = 0.5,
-                "hand.tendons.max_tension_n",
-                "0.5",
-            ),
-            (
-                |t| t.capstan_radius_m = f32::NAN,
-                "hand.tendons.capstan_radius_m",
-                "NaN",
-            ),
-            (
-                |t| t.servo_period_s = 0.0,
-                "hand.tendons.servo_period_s",
-                "0",
-            ),
+        // (edit, field under hand.tendons, value named).
+        let cases: [(Edit, &str, &str); 8] = [
+            (|t| t.kp = -1.0, "kp", "-1"),
+            (|t| t.pulley_radii_m[1] = 0.0, "pulley_radii_m[1]", "0"),
+            (|t| t.min_tension_n = -1.0, "min_tension_n", "-1"),
+            (|t| t.max_tension_n = 0.5, "max_tension_n", "0.5"),
+            (|t| t.capstan_radius_m = f32::NAN, "capstan_radius_m", "NaN"),
+            (|t| t.servo_period_s = 0.0, "servo_period_s", "0"),
             (
                 |t| t.tendon_stiffness_n_per_m = -5.0,
-                "hand.tendons.tendon_stiffness_n_per_m",
+                "tendon_stiffness_n_per_m",
                 "-5",
             ),
             (
                 |t| t.coulomb_friction_nm = 0.01,
-                "hand.tendons.coulomb_friction_nm",
+                "coulomb_friction_nm",
                 "0.01",
             ),
         ];
-        for (edit, field, value) in cases {
+        for (edit, name, value) in cases {
+            let field = format!("hand.tendons.{name}");
+            let field = field.as_str();
             let mut t = TendonConfig::default();
             edit(&mut t);
             let e = t.validate().unwrap_err();
