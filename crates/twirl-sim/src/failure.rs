@@ -13,7 +13,7 @@
 //! (and their opposites) has met a corner or the next face. Measured in
 //! planar mode (README, failure sweep): each run that ended with the bar
 //! more than 15 mm off had first had the landing finger on the next face,
-//! 47-51 degrees off, 0.7-0.8 s before; without this check those runs are
+//! 46-54 degrees off, 0.7-0.8 s before; without this check those runs are
 //! named "dropped", the consequence rather than the cause. The check is off
 //! in [`FailureLimits::default`] (see its field) and on in the CLI.
 
