@@ -17,7 +17,10 @@ const TWIST_NM: f32 = 2e-3;
 
 /// Holds for `steps` ms under the twist; the tracker of the bar's motion.
 fn hold(config: &SimConfig, shape: FingertipShape, gains: PinchGains, steps: usize) -> BarTracker {
-    let mut scene = Scene::with_fingertip(config, shape).unwrap();
+    // The shape as a run's configuration gives it, through Scene::new.
+    let mut config = config.clone();
+    config.hand.fingertip_shape = shape;
+    let mut scene = Scene::new(&config).unwrap();
     let hold = PinchHold::new(scene.setup(), config.hand.layout, gains);
     let mut tracker = BarTracker::new(&scene.bar_pose());
     for k in 0..steps {

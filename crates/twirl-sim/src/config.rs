@@ -129,6 +129,11 @@ pub struct HandConfig {
     /// Length along the bar of the planar layout's fingertip capsule (its
     /// line contact), m. The Stanford/JPL layout's line is its distal link.
     pub fingertip_line_length_m: f32,
+    /// The Stanford/JPL fingertip: its distal link's cylinder lying along
+    /// the bar (line, the default: line contacts, as the paper needed to
+    /// stop yaw) or a ball at the nominal contact (point: no twisting
+    /// friction, the bar can yaw). The planar layout has only the line.
+    pub fingertip_shape: crate::scene::FingertipShape,
     /// Centre distance of the two fingers sharing a face in the nominal
     /// grasp, m. Planar default 10.5 mm: the gait's pattern repeats only
     /// if the pair's spacing equals what the contacts creep apart in one
@@ -178,6 +183,7 @@ impl Default for HandConfig {
             friction: [0.5; 3],
             fingertip_radius_m: 0.005,
             fingertip_line_length_m: 0.02,
+            fingertip_shape: crate::scene::FingertipShape::Line,
             finger_spacing_m: 0.0105,
             elbow: crate::hand_setup::Elbow::Auto,
             contacts: None,
@@ -333,6 +339,15 @@ impl SimConfig {
         }
         positive("hand.fingertip_radius_m", h.fingertip_radius_m)?;
         non_negative("hand.fingertip_line_length_m", h.fingertip_line_length_m)?;
+        if h.fingertip_shape == crate::scene::FingertipShape::Point
+            && h.layout != HandLayoutKind::StanfordJpl
+        {
+            return Err(ConfigError::new(
+                "hand.fingertip_shape",
+                "point",
+                "only the stanford_jpl layout has a point fingertip",
+            ));
+        }
         non_negative("hand.finger_spacing_m", h.finger_spacing_m)?;
         non_negative("hand.placement_noise_m", h.placement_noise_m)?;
         for (i, offset) in h.placement_offset_m.iter().enumerate() {
@@ -488,6 +503,14 @@ mod tests {
             edit(&mut c);
             assert_eq!(c.validate_fields().unwrap_err().to_string(), message);
         }
+        let mut c = SimConfig::default();
+        c.hand.fingertip_shape = crate::scene::FingertipShape::Point;
+        assert_eq!(
+            c.validate_fields().unwrap_err().to_string(),
+            "hand.fingertip_shape = point: only the stanford_jpl layout has a point fingertip"
+        );
+        c.hand.layout = HandLayoutKind::StanfordJpl;
+        c.validate_fields().unwrap();
         let mut c = SimConfig::default();
         c.hand.contacts = Some(
             [ContactPlacement {

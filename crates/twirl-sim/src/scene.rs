@@ -42,8 +42,10 @@ use crate::sensors::JointSensors;
 /// Radius of links 1 and 2 as colliders, m.
 pub const LINK_RADIUS_M: f32 = 0.004;
 
-/// The Stanford/JPL layout's fingertip as a collider.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// The Stanford/JPL layout's fingertip as a collider
+/// (`hand.fingertip_shape`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum FingertipShape {
     /// The distal link's own capsule, lying along the bar: a line contact,
     /// as the paper's cylindrical fingertips made.
@@ -116,13 +118,14 @@ fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
 
 impl Scene {
     /// Validates `config` (every field, then reachability) and builds the
-    /// scene with the fingertips on their first contacts, at rest.
+    /// scene with the fingertips (`hand.fingertip_shape`) on their first
+    /// contacts, at rest.
     pub fn new(config: &SimConfig) -> Result<Self, ConfigError> {
-        Self::with_fingertip(config, FingertipShape::Line)
+        Self::with_fingertip(config, config.hand.fingertip_shape)
     }
 
-    /// [`Scene::new`] with the Stanford/JPL fingertips of `shape` (the
-    /// planar layout's are unchanged).
+    /// [`Scene::new`] with the Stanford/JPL fingertips of `shape` whatever
+    /// `hand.fingertip_shape` says (the planar layout's are unchanged).
     pub fn with_fingertip(config: &SimConfig, shape: FingertipShape) -> Result<Self, ConfigError> {
         let section = config.validate_fields()?;
         let setup = hand_setup(config, &section)?;

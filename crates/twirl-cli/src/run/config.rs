@@ -284,6 +284,10 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "Length of the planar layout's fingertip cylinder along the bar (its line contact), m.",
     ),
     (
+        "sim.hand.fingertip_shape",
+        "\"line\" (the Stanford/JPL distal cylinder along the bar) or \"point\" (a ball: no twisting friction, the bar can yaw; stanford_jpl only).",
+    ),
+    (
         "sim.hand.finger_spacing_m",
         "Centre distance of the two fingers sharing a face in the first grasp, m.",
     ),
