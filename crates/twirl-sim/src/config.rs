@@ -216,20 +216,14 @@ pub struct PhysicsConfig {
     /// Solver substeps per physics step (rapier's `num_solver_iterations`).
     /// The multibody fingers' mass matrices are rebuilt every substep,
     /// which makes this the step's main cost (see the README's speed
-    /// section). 2 by default, with 2 stabilization sweeps: 1.4 times as
-    /// fast as rapier's 4 with 1, and every hold, loop, claim and twirl
-    /// test still passes; 2 with 1 sweep does not.
+    /// section).
     pub solver_iterations: usize,
     /// Projected Gauss-Seidel sweeps inside each substep (rapier's
     /// `num_internal_pgs_iterations`): cheaper convergence than substeps,
     /// since the mass matrices are not rebuilt between sweeps.
     pub pgs_iterations: usize,
     /// Unbiased (stabilization) sweeps inside each substep (rapier's
-    /// `num_internal_stabilization_iterations`); 0 skips the pass. They
-    /// settle the contact impulses without rebuilding the mass matrices,
-    /// so a second sweep costs little and gives back what the lost
-    /// substeps gave: a still grasp carries no tangential load (T/N 0.008
-    /// against 0.06 with one sweep).
+    /// `num_internal_stabilization_iterations`); 0 skips the pass.
     pub stabilization_iterations: usize,
     /// Distance within which rapier already makes (speculative) contacts,
     /// m.
@@ -253,9 +247,9 @@ impl Default for PhysicsConfig {
             gravity_m_s2: [0.0; 3],
             contact_frequency_hz: 300.0,
             contact_damping_ratio: 1.0,
-            solver_iterations: 2,
+            solver_iterations: 4,
             pgs_iterations: 1,
-            stabilization_iterations: 2,
+            stabilization_iterations: 1,
             // rapier's default: 0.02 length units.
             prediction_distance_m: 2e-4,
             ccd_substeps: 1,

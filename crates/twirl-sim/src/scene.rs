@@ -452,29 +452,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn default_physics_departs_from_rapier_only_in_the_solver_split() {
-        // The speed settings' defaults are rapier's, bit for bit, except
-        // the split of the solver's work (README, speed): half rapier's 4
-        // substeps, each with 2 stabilization sweeps instead of 1.
+    fn default_physics_keeps_rapiers_own_solver_and_contact_settings() {
+        // The speed settings' defaults are rapier's, bit for bit, so that
+        // naming them changed no run.
         let ours = integration_parameters(&SimConfig::default());
         let rapier = IntegrationParameters {
             length_unit: ours.length_unit,
             ..IntegrationParameters::default()
         };
         assert_eq!(
-            (ours.num_solver_iterations, rapier.num_solver_iterations),
-            (2, 4)
-        );
-        assert_eq!(
             ours.num_internal_pgs_iterations,
             rapier.num_internal_pgs_iterations
         );
         assert_eq!(
-            (
-                ours.num_internal_stabilization_iterations,
-                rapier.num_internal_stabilization_iterations
-            ),
-            (2, 1)
+            ours.num_internal_stabilization_iterations,
+            rapier.num_internal_stabilization_iterations
         );
         assert_eq!(ours.max_ccd_substeps, rapier.max_ccd_substeps);
         assert_eq!(ours.contact_recycling, rapier.contact_recycling);
