@@ -9,6 +9,7 @@
 //! corner of Q's face (`SimConfig::for_mode`'s docs give the reasoning).
 
 use twirl_servo::gait::{GaitConfig, Phase};
+use twirl_sim::failure::WRONG_FACE_DEG;
 use twirl_sim::{
     FailureLimits, FailureMode, HandLayoutKind, Mode, Scene, SimConfig, Simulation, Summary,
     TwirlController,
@@ -18,8 +19,10 @@ fn simulation(config: &SimConfig) -> Simulation<TwirlController> {
     let scene = Scene::new(config).unwrap();
     let controller =
         TwirlController::for_scene(&scene, config, GaitConfig::default(), 1e-3).unwrap();
+    // The CLI's limits: a landing on the wrong face is named a collision.
     let limits = FailureLimits {
         jam_time_s: 3.0,
+        wrong_face_deg: WRONG_FACE_DEG,
         ..FailureLimits::default()
     };
     Simulation::new(config, controller, limits).unwrap()
@@ -40,8 +43,10 @@ fn three_d_defaults_twirl_three_half_revolutions() {
         assert!((r.rotation_deg - 60.0).abs() < 10.0, "{r:?}");
     }
     // Free to yaw, the bar's long axis stays on the twirl axis.
+    // Measured 0.93 degrees at the default solver settings (1.9 at 2
+    // substeps), against the 10-degree yaw limit.
     let tilt = sim.tracker().max_tilt().to_degrees();
-    assert!(tilt < 1.0, "yawed {tilt} degrees");
+    assert!(tilt < 2.5, "yawed {tilt} degrees");
 }
 
 /// Each fingertip's contact point in the bar's frame, m.
@@ -84,10 +89,12 @@ fn stanford_jpl_fingertips_turn_with_the_bar_and_barely_roll() {
     for (f, c) in creep.iter().enumerate() {
         assert!(*c < 0.002, "finger {f} crept {c} m");
     }
-    // And so the next regrasp fails: H lands past the face's corner.
+    // And so the next regrasp fails: H lands past the corner of Q's face,
+    // on the next face, the paper's collision at the wrong place.
     let s = sim.run(3.0, 3);
-    let failure = s.failure.expect("a failure by the third regrasp");
-    assert_eq!(failure.mode, FailureMode::Dropped, "{failure}");
+    let failure = s.failure.as_ref().expect("a failure by the third regrasp");
+    assert_eq!(failure.mode, FailureMode::Collision, "{failure}");
+    assert_eq!(s.regrasps.len(), 1, "{s:?}");
 }
 
 #[test]

@@ -297,8 +297,8 @@ impl SimConfig {
     /// (`tests/sim_twirl_3d.rs`). Sliding a face instead is marginal: the
     /// two faces carry equal normal forces, so with equal friction the
     /// sticking face can hold no more than the sliding one drags. H then
-    /// lands beside Q past the face's corner in the second regrasp and the
-    /// bar is dropped.
+    /// lands beside Q past the face's corner in the second regrasp, on the
+    /// next face, and the bar is dropped.
     pub fn for_mode(mode: Mode) -> Self {
         Self::for_layout(mode, HandLayoutKind::Planar)
     }
