@@ -29,10 +29,12 @@
 //! the force but keeps its direction (Figure 4-3), so the forces' offset
 //! is the fingertip geometry's alone.
 
+mod support;
+
 use nalgebra::Vector3;
 use twirl_core::contact::{ContactLocation, ForceErrorAnalysis};
 use twirl_core::finger::{HandGeometry, StanfordJplHandLayout};
-use twirl_sim::{BarTracker, ContactPlacement, Mode, PinchGains, PinchHold, Scene, SimConfig};
+use twirl_sim::{BarTracker, Mode, PinchGains, PinchHold, Scene, SimConfig};
 
 /// Half the offset between the two force lines at the start, m.
 const HALF_OFFSET_M: f32 = 1e-3;
@@ -40,24 +42,11 @@ const HALF_OFFSET_M: f32 = 1e-3;
 /// The thumb on the bottom face and finger 2 on the top face, each
 /// `HALF_OFFSET_M` along its face from the midpoint (opposite ways in
 /// the world, the faces running opposite ways), finger 3 parked 20 mm off
-/// the bar. The thumb also springs along its normal so the pinch does not
-/// wander along its own axis; finger 2 pushes a pure 1 N.
+/// the bar; finger 2 pushes a pure 1 N against the sprung thumb.
 fn offset_pinch(fingertip_radius_m: f32) -> (SimConfig, PinchGains) {
     let mut config = SimConfig::for_mode(Mode::Planar);
     config.hand.fingertip_radius_m = fingertip_radius_m;
-    let on = |face, along_m| ContactPlacement {
-        face,
-        along_m,
-        z_m: 0.0,
-    };
-    config.hand.contacts = Some([on(0, HALF_OFFSET_M), on(3, HALF_OFFSET_M), on(3, -0.009)]);
-    config.hand.placement_offset_m[2] = [0.0, 0.02, 0.0];
-    let gains = PinchGains {
-        normal_force: [1.0, 1.0, 0.0],
-        normal_stiffness: [100.0, 0.0, 200.0],
-        ..PinchGains::default()
-    };
-    (config, gains)
+    support::opposed_pinch(config, [HALF_OFFSET_M; 2], [-0.009, 0.02])
 }
 
 /// Distance between the two pinching fingertips' lines of force, m.

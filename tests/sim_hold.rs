@@ -36,10 +36,7 @@ fn run_hold(
 
 #[test]
 fn three_fingers_hold_the_bar_still_for_a_second_in_both_modes() {
-    for (mode, layout) in [
-        (Mode::Planar, HandLayoutKind::Planar),
-        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-    ] {
+    for (mode, layout) in support::HANDS {
         let config = SimConfig::for_layout(mode, layout);
         let gains = PinchGains::default();
         let (scene, tracker, _) = run_hold(&config, gains, 1000);
@@ -103,10 +100,7 @@ fn same_config_and_seed_give_bit_identical_runs() {
 
 #[test]
 fn a_two_finger_pinch_reads_back_the_commanded_normal_forces() {
-    for (mode, layout) in [
-        (Mode::Planar, HandLayoutKind::Planar),
-        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-    ] {
+    for (mode, layout) in support::HANDS {
         let (config, gains) = two_finger_pinch(mode, layout);
         let (scene, tracker, _) = run_hold(&config, gains, 500);
         let c = scene.contacts();
@@ -146,10 +140,7 @@ fn a_two_finger_pinch_reads_back_the_commanded_normal_forces() {
 fn friction_readout_carries_the_weight() {
     // Gravity along -x, in the twirling plane: the three pinching fingers'
     // friction must hold the bar's weight, m g along +x.
-    for (mode, layout) in [
-        (Mode::Planar, HandLayoutKind::Planar),
-        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-    ] {
+    for (mode, layout) in support::HANDS {
         let mut config = SimConfig::for_layout(mode, layout);
         config.physics.gravity_m_s2 = [-9.81, 0.0, 0.0];
         let weight = config.bar.mass_kg * 9.81;
@@ -191,10 +182,7 @@ fn friction_readout_carries_the_weight() {
 fn an_overload_slips_every_contact_at_the_friction_limit() {
     // 40 m/s^2 along -x asks 2 N of friction from a grasp that can give
     // mu (1 + 0.5 + 0.5) = 1 N: the bar slides through the fingers.
-    for (mode, layout) in [
-        (Mode::Planar, HandLayoutKind::Planar),
-        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-    ] {
+    for (mode, layout) in support::HANDS {
         let mut config = SimConfig::for_layout(mode, layout);
         config.physics.gravity_m_s2 = [-40.0, 0.0, 0.0];
         // Stiff sideways, so that the fingertips do not ride along with

@@ -1,9 +1,11 @@
 //! The closed loop's bookkeeping: a controller at its own rate, failures
 //! named, the record cut per regrasp.
 
+mod support;
+
 use twirl_sim::{
-    FailureLimits, FailureMode, HandController, HandLayoutKind, JointSensors, Mode, PinchGains,
-    PinchHold, Progress, Scene, SimConfig, Simulation, SlipLabels,
+    FailureLimits, FailureMode, HandController, JointSensors, Mode, PinchGains, PinchHold,
+    Progress, Scene, SimConfig, Simulation, SlipLabels,
 };
 
 fn pinch(config: &SimConfig) -> PinchHold {
@@ -13,10 +15,7 @@ fn pinch(config: &SimConfig) -> PinchHold {
 
 #[test]
 fn a_held_bar_runs_a_second_without_failure() {
-    for (mode, layout) in [
-        (Mode::Planar, HandLayoutKind::Planar),
-        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-    ] {
+    for (mode, layout) in support::HANDS {
         let config = SimConfig::for_layout(mode, layout);
         let mut sim = Simulation::new(&config, pinch(&config), FailureLimits::default()).unwrap();
         let s = sim.run(1.0, usize::MAX);

@@ -3,6 +3,8 @@
 //! delivered torque tracks the request, motor stiction shows at low gain,
 //! and a request beyond the maximum tension is the tendon layer's error.
 
+mod support;
+
 use twirl_servo::tendon::TendonError;
 use twirl_sim::{
     BarTracker, FailureLimits, FailureMode, HandController, HandLayoutKind, JointSensors, Mode,
@@ -31,10 +33,7 @@ fn tracking_error(t: &Tendons<impl HandController>) -> f32 {
 
 #[test]
 fn the_pinch_holds_the_bar_through_the_tendons() {
-    for (mode, layout) in [
-        (Mode::Planar, HandLayoutKind::Planar),
-        (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-    ] {
+    for (mode, layout) in support::HANDS {
         let tendons = TendonConfig::default();
         let config = with_tendons(mode, layout, tendons.clone());
         let mut sim = Simulation::new(&config, pinch(&config), FailureLimits::default()).unwrap();

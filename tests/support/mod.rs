@@ -1,25 +1,48 @@
 //! Pieces shared by the simulator's integration tests (`mod support;`).
+// Each test binary compiles its own copy and uses only some of it.
+#![allow(dead_code)]
 
 use twirl_sim::{ContactPlacement, HandLayoutKind, Mode, PinchGains, SimConfig};
 
-/// Thumb and finger 2 opposed across the bar's middle on one line; finger
-/// 3 parked 10 mm off the bar, held in place by stiffness. The thumb also
-/// springs along its normal: a pure-force pinch is neutral along its own
-/// axis and would wander; with the spring, equilibrium still demands equal
-/// forces, so finger 2's commanded 1 N is what both must read.
-pub fn two_finger_pinch(mode: Mode, layout: HandLayoutKind) -> (SimConfig, PinchGains) {
-    let mut config = SimConfig::for_layout(mode, layout);
+/// The hands the hold and loop tests run: the stand-in with the bar held
+/// to the plane, and the Stanford/JPL finger with the bar free.
+pub const HANDS: [(Mode, HandLayoutKind); 2] = [
+    (Mode::Planar, HandLayoutKind::Planar),
+    (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+];
+
+/// A pinch of the thumb (face 0) against finger 2 (face 3), each `along_m`
+/// from its face's midpoint; finger 3 on face 3 at `parked[0]` along,
+/// lifted `parked[1]` off the bar and held in place by stiffness. The
+/// thumb also springs along its normal: a pure-force pinch is neutral
+/// along its own axis and would wander; with the spring, equilibrium still
+/// demands equal forces, so finger 2's commanded 1 N is what both read.
+pub fn opposed_pinch(
+    mut config: SimConfig,
+    along_m: [f32; 2],
+    parked: [f32; 2],
+) -> (SimConfig, PinchGains) {
     let on = |face, along_m| ContactPlacement {
         face,
         along_m,
         z_m: 0.0,
     };
-    config.hand.contacts = Some([on(0, 0.0), on(3, 0.0), on(3, -0.007)]);
-    config.hand.placement_offset_m[2] = [0.0, 0.01, 0.0];
+    config.hand.contacts = Some([on(0, along_m[0]), on(3, along_m[1]), on(3, parked[0])]);
+    config.hand.placement_offset_m[2] = [0.0, parked[1], 0.0];
     let gains = PinchGains {
         normal_force: [1.0, 1.0, 0.0],
         normal_stiffness: [100.0, 0.0, 200.0],
         ..PinchGains::default()
     };
     (config, gains)
+}
+
+/// Thumb and finger 2 opposed across the bar's middle on one line; finger
+/// 3 parked 10 mm off the bar.
+pub fn two_finger_pinch(mode: Mode, layout: HandLayoutKind) -> (SimConfig, PinchGains) {
+    opposed_pinch(
+        SimConfig::for_layout(mode, layout),
+        [0.0; 2],
+        [-0.007, 0.01],
+    )
 }

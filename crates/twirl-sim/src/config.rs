@@ -283,22 +283,10 @@ impl SimConfig {
     /// fingertips' line contacts alone.
     ///
     /// The 3D default is not the Stanford/JPL finger ([`Self::for_layout`]
-    /// with [`HandLayoutKind::StanfordJpl`]) because that hand cannot keep
-    /// the gait's contact pattern. The gait's grasp repeats from regrasp to
-    /// regrasp only if each sweep moves the lone finger's contact along its
-    /// face, relative to the pair's, by the landing offset (10.5 mm, at
-    /// least a fingertip's diameter). The locked fingertips must roll that
-    /// far. A cylinder rolls by r_f times its turn relative to the face.
-    /// The stand-in's distal link turns by 0.15 of the bar's turn, so it
-    /// rolls about 5 mm each way in 60 degrees. The Stanford/JPL
-    /// fingertip's turn about its own axis is its joint 1 angle, and joint
-    /// 1 runs along the bar on or near its axis, so the fingertip turns
-    /// with the bar and hardly rolls: 1.1-1.5 mm in a regrasp, measured
-    /// (`tests/sim_twirl_3d.rs`). Sliding a face instead is marginal: the
-    /// two faces carry equal normal forces, so with equal friction the
-    /// sticking face can hold no more than the sliding one drags. H then
-    /// lands beside Q past the face's corner in the second regrasp, on the
-    /// next face, and the bar is dropped.
+    /// with [`HandLayoutKind::StanfordJpl`]): its fingertips turn with the
+    /// bar about joint 1 and barely roll, so the gait's contact pattern
+    /// walks off the faces by the second regrasp. The crate docs' "3D
+    /// mode" section gives the reasoning and the measurements.
     pub fn for_mode(mode: Mode) -> Self {
         Self::for_layout(mode, HandLayoutKind::Planar)
     }
@@ -411,6 +399,14 @@ impl SimConfig {
         Ok(section)
     }
 }
+
+/// The hands the crate's tests run: the stand-in with the bar held to the
+/// plane, and the Stanford/JPL finger with the bar free.
+#[cfg(test)]
+pub(crate) const TEST_HANDS: [(Mode, HandLayoutKind); 2] = [
+    (Mode::Planar, HandLayoutKind::Planar),
+    (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+];
 
 #[cfg(test)]
 mod tests {

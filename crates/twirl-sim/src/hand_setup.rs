@@ -281,10 +281,7 @@ mod tests {
 
     #[test]
     fn default_fingertips_touch_their_faces_in_both_layouts() {
-        for (mode, layout) in [
-            (Mode::Planar, HandLayoutKind::Planar),
-            (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-        ] {
+        for (mode, layout) in crate::config::TEST_HANDS {
             let c = SimConfig::for_layout(mode, layout);
             let s = setup(&c).unwrap();
             for i in 0..3 {
@@ -420,6 +417,12 @@ mod sector_tests {
     /// Half the width of each finger's sector about its centre, rad: 85
     /// degrees, past the third planar spike's widest (167 degrees).
     const HALF_SECTOR: f32 = 85.0 * core::f32::consts::PI / 180.0;
+    /// Finger `f`'s sector, in 35 polar angles about the bar, rad.
+    fn sector(f: usize) -> impl Iterator<Item = f32> {
+        let centre = AxialHandLayout::default().base_angles[f];
+        (-17..=17).map(move |k| centre + HALF_SECTOR * k as f32 / 17.0)
+    }
+
     /// The finger spacings checked: the planar default, 3D's, and wider.
     const SPACINGS: [f32; 3] = [0.0105, 0.012, 0.016];
 
@@ -505,11 +508,9 @@ mod sector_tests {
     fn fingertips_lie_flat_clear_of_the_bar(spacing: f32) {
         let (config, s, _) = hand_at(spacing);
         let half_length = 0.5 * config.bar.length_m;
-        let centres = AxialHandLayout::default().base_angles;
         let mut max_height = 0.0_f32;
         for (f, finger) in s.geometry.fingers.iter().enumerate() {
-            for step in -17..=17 {
-                let angle = centres[f] + HALF_SECTOR * step as f32 / 17.0;
+            for angle in sector(f) {
                 for radius in RADII {
                     let (q, links) = posed(finger, radius, angle);
                     let k = finger.kinematics(&q).unwrap();
@@ -555,14 +556,12 @@ mod sector_tests {
         // 3, finger 2, thumb, counter-clockwise) and at least one finger
         // spacing apart: check every such pair of postures in the sectors.
         let (_, s, min_separation) = hand_at(spacing);
-        let centres = AxialHandLayout::default().base_angles;
-        let angles = |f: usize| (-17..=17).map(move |k| centres[f] + HALF_SECTOR * k as f32 / 17.0);
         let ccw = |from: f32, to: f32| (to - from).rem_euclid(core::f32::consts::TAU);
         let mut closest = f32::MAX;
         // (behind, ahead): ahead is counter-clockwise of behind.
         for (behind, ahead) in [(2, 1), (1, 0), (0, 2)] {
-            for a in angles(behind) {
-                for b in angles(ahead) {
+            for a in sector(behind) {
+                for b in sector(ahead) {
                     let gap_ccw = ccw(a, b);
                     // The third finger must fit between them the other way.
                     if gap_ccw < min_separation

@@ -83,14 +83,11 @@ impl TwirlController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{HandLayoutKind, Mode, SimConfig};
+    use crate::config::SimConfig;
 
     #[test]
     fn links_chain_from_the_base_to_the_fingertip_touching_the_bar() {
-        for (mode, layout) in [
-            (Mode::Planar, HandLayoutKind::Planar),
-            (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-        ] {
+        for (mode, layout) in crate::config::TEST_HANDS {
             let scene = Scene::new(&SimConfig::for_layout(mode, layout)).unwrap();
             for f in 0..3 {
                 let s = scene.finger_shape(f).unwrap();

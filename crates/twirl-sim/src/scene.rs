@@ -484,10 +484,7 @@ mod tests {
 
     #[test]
     fn rapier_chain_matches_core_kinematics_at_the_initial_posture() {
-        for (mode, layout) in [
-            (Mode::Planar, HandLayoutKind::Planar),
-            (Mode::ThreeD, HandLayoutKind::StanfordJpl),
-        ] {
+        for (mode, layout) in crate::config::TEST_HANDS {
             let scene = Scene::new(&SimConfig::for_layout(mode, layout)).unwrap();
             let JointSensors {
                 angles: q,
