@@ -2,8 +2,13 @@
 //! per second (throughput in elements/s: one element is one step; the
 //! real-time factor is that number / 1000).
 //!
+//! Each bench runs three scenes: `planar` (the default planar scene,
+//! rapier2d), `planar rapier3d` (planar mode in the 3D scene,
+//! `physics.planar_engine = "rapier3d"`: the comparison behind the
+//! default) and `3d`.
+//!
 //! - `physics step`: `Scene::step` (rapier's pipeline and the joint
-//!   torques) on the default planar and 3D scenes while the
+//!   torques) on those scenes while the
 //!   Jacobian-transpose pinch holds the bar, with the pinch's torques
 //!   (under 1 % of a step).
 //! - `full loop step`: `Simulation::step` with the same pinch as
@@ -32,7 +37,8 @@ use criterion::measurement::WallTime;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use twirl::servo::gait::GaitConfig;
 use twirl::sim::{
-    FailureLimits, Mode, PinchGains, PinchHold, Scene, SimConfig, Simulation, TwirlController,
+    FailureLimits, Mode, PinchGains, PinchHold, PlanarEngine, Scene, SimConfig, Simulation,
+    TwirlController,
 };
 
 const SETTLE_STEPS: usize = 200;
@@ -83,6 +89,18 @@ fn thread_cpu() -> Option<Duration> {
     None
 }
 
+/// The benched scenes, by name: both planar engines and 3D, defaults
+/// otherwise.
+fn scenes() -> [(&'static str, SimConfig); 3] {
+    let mut planar3d = SimConfig::for_mode(Mode::Planar);
+    planar3d.physics.planar_engine = PlanarEngine::Rapier3d;
+    [
+        ("planar", SimConfig::for_mode(Mode::Planar)),
+        ("planar rapier3d", planar3d),
+        ("3d", SimConfig::for_mode(Mode::ThreeD)),
+    ]
+}
+
 fn pinch(scene: &Scene, config: &SimConfig) -> PinchHold {
     PinchHold::new(scene.setup(), config.hand.layout, PinchGains::default())
 }
@@ -107,8 +125,7 @@ fn time_steps(clock: Clock, iters: u64, mut step: impl FnMut()) -> Duration {
 fn physics_step(c: &mut Criterion) {
     let mut group = step_group(c, "physics step");
     let clock = Clock::new();
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let config = SimConfig::for_mode(mode);
+    for (name, config) in scenes() {
         let mut scene = Scene::new(&config).expect("default scene");
         let hold = pinch(&scene, &config);
         let start = scene.bar_pose().position;
@@ -116,7 +133,7 @@ fn physics_step(c: &mut Criterion) {
             scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
             scene.step();
         }
-        group.bench_function(mode.to_string(), |b| {
+        group.bench_function(name, |b| {
             b.iter_custom(|iters| {
                 time_steps(clock, iters, || {
                     scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
@@ -125,7 +142,7 @@ fn physics_step(c: &mut Criterion) {
             })
         });
         let moved = (scene.bar_pose().position - start).norm();
-        assert!(moved < 1e-3, "{mode}: the bar left the grasp");
+        assert!(moved < 1e-3, "{name}: the bar left the grasp");
     }
     group.finish();
 }
@@ -133,8 +150,7 @@ fn physics_step(c: &mut Criterion) {
 fn full_loop_step(c: &mut Criterion) {
     let mut group = step_group(c, "full loop step");
     let clock = Clock::new();
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let config = SimConfig::for_mode(mode);
+    for (name, config) in scenes() {
         let scene = Scene::new(&config).expect("default scene");
         let hold = pinch(&scene, &config);
         let mut sim =
@@ -142,10 +158,10 @@ fn full_loop_step(c: &mut Criterion) {
         for _ in 0..SETTLE_STEPS {
             sim.step();
         }
-        group.bench_function(mode.to_string(), |b| {
+        group.bench_function(name, |b| {
             b.iter_custom(|iters| time_steps(clock, iters, || sim.step()))
         });
-        assert_eq!(sim.failure(), None, "{mode}");
+        assert_eq!(sim.failure(), None, "{name}");
     }
     group.finish();
 }
@@ -155,8 +171,7 @@ fn twirl_first_second(c: &mut Criterion) {
     let clock = Clock::new();
     group.throughput(Throughput::Elements(TWIRL_STEPS));
     group.sample_size(10);
-    for mode in [Mode::Planar, Mode::ThreeD] {
-        let config = SimConfig::for_mode(mode);
+    for (name, config) in scenes() {
         let build = || {
             let scene = Scene::new(&config).expect("default scene");
             let controller =
@@ -164,7 +179,7 @@ fn twirl_first_second(c: &mut Criterion) {
                     .expect("default controller");
             Simulation::new(&config, controller, FailureLimits::default()).expect("default scene")
         };
-        group.bench_function(mode.to_string(), |b| {
+        group.bench_function(name, |b| {
             b.iter_custom(|iters| {
                 let mut timed = Duration::ZERO;
                 for _ in 0..iters {

@@ -144,15 +144,7 @@ fn friction_readout_carries_the_weight() {
         let mut config = SimConfig::for_layout(mode, layout);
         config.physics.gravity_m_s2 = [-9.81, 0.0, 0.0];
         let weight = config.bar.mass_kg * 9.81;
-        // The thumb also springs along its normal, so that the pinch pair
-        // does not wander across the faces while friction carries the
-        // load.
-        let gains = PinchGains {
-            normal_stiffness: [100.0, 0.0, 0.0],
-            tangential_stiffness: 800.0,
-            ..PinchGains::default()
-        };
-        let (scene, tracker, _) = run_hold(&config, gains, 500);
+        let (scene, tracker, _) = run_hold(&config, support::load_bearing_gains(), 500);
         let c = scene.contacts();
         let total: nalgebra::Vector3<f32> = c.iter().map(|c| c.force).sum();
         assert!(
@@ -185,13 +177,7 @@ fn an_overload_slips_every_contact_at_the_friction_limit() {
     for (mode, layout) in support::HANDS {
         let mut config = SimConfig::for_layout(mode, layout);
         config.physics.gravity_m_s2 = [-40.0, 0.0, 0.0];
-        // Stiff sideways, so that the fingertips do not ride along with
-        // the bar while their friction builds up.
-        let gains = PinchGains {
-            normal_stiffness: [100.0, 0.0, 0.0],
-            tangential_stiffness: 800.0,
-            ..PinchGains::default()
-        };
+        let gains = support::load_bearing_gains();
         // 20 ms: the bar slides about 4 mm, still on its faces.
         let (scene, _, _) = run_hold(&config, gains, 20);
         for (f, c) in scene.contacts().iter().enumerate() {

@@ -1,5 +1,7 @@
 //! The closed loop with twirl-servo's force servo and twirling gait.
 
+mod support;
+
 use twirl_servo::gait::GaitConfig;
 use twirl_sim::{
     FailureLimits, FailureMode, Mode, Scene, SimConfig, Simulation, Summary, TwirlController,
@@ -43,13 +45,7 @@ fn planar_defaults_twirl_two_revolutions() {
     // 55-65 degrees each, 0.5 mm net translation per revolution.
     let config = SimConfig::for_mode(Mode::Planar);
     let s = twirl(&config, GaitConfig::default(), 30.0, 12);
-    assert_eq!(s.failure, None, "{s:?}");
-    assert!(s.regrasps.len() >= 12 && s.rotation_deg >= 700.0, "{s:?}");
-    for r in &s.regrasps {
-        assert!((r.rotation_deg - 60.0).abs() <= 10.0, "{r:?}");
-    }
-    let per_rev = s.translation_per_revolution_m.unwrap();
-    assert!(per_rev < 1e-3, "{} mm per revolution", per_rev * 1e3);
+    support::assert_planar_target(&s);
     // Which finger slips in the Land phase, section 2's three-finger grasp
     // (pusher P, fixed Q, disturbance H): the paper says the pusher. Here
     // the bar pivots about the pusher by a degree or two and the fixed

@@ -2,7 +2,7 @@
 // Each test binary compiles its own copy and uses only some of it.
 #![allow(dead_code)]
 
-use twirl_sim::{ContactPlacement, HandLayoutKind, Mode, PinchGains, SimConfig};
+use twirl_sim::{ContactPlacement, HandLayoutKind, Mode, PinchGains, SimConfig, Summary};
 
 /// The hands the hold and loop tests run: the stand-in with the bar held
 /// to the plane, and the Stanford/JPL finger with the bar free.
@@ -45,4 +45,29 @@ pub fn two_finger_pinch(mode: Mode, layout: HandLayoutKind) -> (SimConfig, Pinch
         [0.0; 2],
         [-0.007, 0.01],
     )
+}
+
+/// Pinch gains for carrying a load by friction: the thumb also springs
+/// along its normal, so that the pinch pair does not wander across the
+/// faces, and every finger is stiff sideways, so that the fingertips do
+/// not ride along with the bar while their friction builds up.
+pub fn load_bearing_gains() -> PinchGains {
+    PinchGains {
+        normal_stiffness: [100.0, 0.0, 0.0],
+        tangential_stiffness: 800.0,
+        ..PinchGains::default()
+    }
+}
+
+/// Issue 4's planar target: no failure, at least 12 regrasps and 700
+/// degrees, each regrasp within 10 degrees of 60, under 1 mm of net
+/// translation a revolution.
+pub fn assert_planar_target(s: &Summary) {
+    assert_eq!(s.failure, None, "{s:?}");
+    assert!(s.regrasps.len() >= 12 && s.rotation_deg >= 700.0, "{s:?}");
+    for r in &s.regrasps {
+        assert!((r.rotation_deg - 60.0).abs() <= 10.0, "{r:?}");
+    }
+    let per_rev = s.translation_per_revolution_m.unwrap();
+    assert!(per_rev < 1e-3, "{} mm per revolution", per_rev * 1e3);
 }

@@ -198,10 +198,33 @@ impl Default for HandConfig {
     }
 }
 
+/// Which rapier runs planar mode (`physics.planar_engine`).
+///
+/// The default stays rapier3d: every planar test and claim was measured
+/// on it. rapier2d twirls the bar to the same target twice as fast, but
+/// the compliant two-finger scenes settle differently there (the crate
+/// docs' "Planar mode" lists what differs), and which engine is nearer the
+/// physics is not yet settled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanarEngine {
+    /// rapier3d with the bar's rotation locked to the plane and its
+    /// translation along the bar free, so friction carries gravity along
+    /// the bar; takes any hand.
+    #[default]
+    Rapier3d,
+    /// rapier2d in the twirling plane: the same hand and bar seen along
+    /// the bar, about twice as fast. Gravity must lie in the plane, and
+    /// the hand must be the planar layout.
+    Rapier2d,
+}
+
 /// Physics engine settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PhysicsConfig {
+    /// The engine of planar mode (3D mode always runs rapier3d).
+    pub planar_engine: PlanarEngine,
     /// Physics step, s.
     pub dt_s: f32,
     /// Gravity, m/s^2 (off by default: the paper assumes finger forces
@@ -243,6 +266,7 @@ pub struct PhysicsConfig {
 impl Default for PhysicsConfig {
     fn default() -> Self {
         Self {
+            planar_engine: PlanarEngine::Rapier3d,
             dt_s: 1e-3,
             gravity_m_s2: [0.0; 3],
             contact_frequency_hz: 300.0,
@@ -305,6 +329,12 @@ impl SimConfig {
             config.hand.finger_spacing_m = 0.012;
         }
         config
+    }
+
+    /// Whether this run's physics is rapier2d (planar mode's default
+    /// engine) rather than rapier3d.
+    pub fn uses_rapier2d(&self) -> bool {
+        self.mode == Mode::Planar && self.physics.planar_engine == PlanarEngine::Rapier2d
     }
 
     /// Checks every field that can be checked without the hand's
@@ -377,6 +407,22 @@ impl SimConfig {
         }
         for (c, g) in p.gravity_m_s2.iter().enumerate() {
             finite(&format!("physics.gravity_m_s2[{c}]"), *g)?;
+        }
+        if self.uses_rapier2d() {
+            if p.gravity_m_s2[2] != 0.0 {
+                return Err(ConfigError::new(
+                    "physics.gravity_m_s2[2]",
+                    p.gravity_m_s2[2],
+                    "acts along the bar, which the rapier2d planar scene cannot move along (physics.planar_engine = \"rapier3d\" carries it)",
+                ));
+            }
+            if h.layout != HandLayoutKind::Planar {
+                return Err(ConfigError::new(
+                    "hand.layout",
+                    "stanford_jpl",
+                    "the rapier2d planar scene needs every joint along the bar (physics.planar_engine = \"rapier3d\" takes any hand)",
+                ));
+            }
         }
         positive("physics.contact_frequency_hz", p.contact_frequency_hz)?;
         non_negative("physics.contact_damping_ratio", p.contact_damping_ratio)?;
@@ -520,6 +566,31 @@ mod tests {
             c.validate_fields().unwrap_err().field,
             "hand.contacts[0].along_m"
         );
+    }
+
+    #[test]
+    fn the_rapier2d_plane_refuses_what_it_cannot_move_and_rapier3d_takes_it() {
+        let mut c = SimConfig::default();
+        assert!(!c.uses_rapier2d());
+        c.physics.planar_engine = PlanarEngine::Rapier2d;
+        assert!(c.uses_rapier2d());
+        c.physics.gravity_m_s2 = [0.0, 0.0, -9.81];
+        assert_eq!(
+            c.validate_fields().unwrap_err().to_string(),
+            "physics.gravity_m_s2[2] = -9.81: acts along the bar, which the rapier2d planar \
+             scene cannot move along (physics.planar_engine = \"rapier3d\" carries it)"
+        );
+        // 3D mode always runs rapier3d, whatever planar_engine says.
+        c.mode = Mode::ThreeD;
+        assert!(!c.uses_rapier2d());
+        c.validate_fields().unwrap();
+        c.mode = Mode::Planar;
+        c.physics.planar_engine = PlanarEngine::Rapier3d;
+        c.validate_fields().unwrap();
+        let mut c = SimConfig::for_layout(Mode::Planar, HandLayoutKind::StanfordJpl);
+        c.validate_fields().unwrap();
+        c.physics.planar_engine = PlanarEngine::Rapier2d;
+        assert_eq!(c.validate_fields().unwrap_err().field, "hand.layout");
     }
 
     #[test]

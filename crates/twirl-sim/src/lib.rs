@@ -7,7 +7,7 @@ pub mod bar_truth;
 pub mod config;
 pub mod config_error;
 pub mod contact_truth;
-pub mod convert;
+mod engine;
 pub mod failure;
 pub mod hand_setup;
 pub mod hold;
@@ -25,7 +25,8 @@ pub mod twirl_controller;
 pub use bar_section::{BarSection, BarShape};
 pub use bar_truth::BarTracker;
 pub use config::{
-    BarConfig, ContactPlacement, HandConfig, HandLayoutKind, Mode, PhysicsConfig, SimConfig,
+    BarConfig, ContactPlacement, HandConfig, HandLayoutKind, Mode, PhysicsConfig, PlanarEngine,
+    SimConfig,
 };
 pub use config_error::ConfigError;
 pub use contact_truth::FingerContact;

@@ -2,10 +2,9 @@
 //! fingertip stand in the world, and what the controller last commanded. Ground truth,
 //! never for the controller.
 
-use nalgebra::Vector3;
+use nalgebra::{Point3, Vector3};
 use twirl_servo::force_servo::HandOutput;
 
-use crate::convert::{to_glam, to_na};
 use crate::scene::{LINK_RADIUS_M, Scene};
 use crate::twirl_controller::TwirlController;
 
@@ -34,39 +33,25 @@ pub struct FingerShape {
 impl Scene {
     /// Finger `f`'s links and fingertip in the world, `None` for a finger the hand lacks.
     pub fn finger_shape(&self, f: usize) -> Option<FingerShape> {
-        let bodies = self.fingers.get(f)?;
         let geometry = self.setup.geometry.fingers.get(f)?;
-        let tip_radius = geometry.fingertip_radius;
         let mut links = [CapsulePose {
             start_m: Vector3::zeros(),
             end_m: Vector3::zeros(),
             radius_m: LINK_RADIUS_M,
         }; 3];
         for (j, link) in links.iter_mut().enumerate() {
-            let body = self.world.bodies.get(bodies.links[j])?;
-            let pose = body.position();
-            link.start_m = to_na(pose.transform_point(rapier3d::math::Vector::ZERO));
-            link.end_m = to_na(pose.transform_point(to_glam(&geometry.joints[j].link)));
+            let pose = self.engine.link_pose(f, j)?;
+            link.start_m = pose.translation.vector;
+            link.end_m = (pose * Point3::from(geometry.joints[j].link)).coords;
             if j == 2 {
-                link.radius_m = tip_radius;
+                link.radius_m = geometry.fingertip_radius;
             }
         }
-        let collider = bodies
-            .tip_colliders
-            .last()
-            .and_then(|h| self.world.colliders.get(*h))?;
-        let capsule = collider.shape().as_capsule()?;
-        // From the distal link's pose, not the collider's own: rapier moves colliders to
-        // their bodies only when it steps.
-        let body = self.world.bodies.get(bodies.links[2])?;
-        let pose = match collider.position_wrt_parent() {
-            Some(relative) => *body.position() * *relative,
-            None => *collider.position(),
-        };
+        let (start_m, end_m, radius_m) = self.engine.fingertip_segment(f)?;
         let fingertip = CapsulePose {
-            start_m: to_na(pose.transform_point(capsule.segment.a)),
-            end_m: to_na(pose.transform_point(capsule.segment.b)),
-            radius_m: capsule.radius,
+            start_m,
+            end_m,
+            radius_m,
         };
         Some(FingerShape { links, fingertip })
     }

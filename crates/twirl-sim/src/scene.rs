@@ -1,12 +1,15 @@
-//! The rapier scene: the bar as a convex prism and the hand's three fingers
-//! as multibody (reduced-coordinate) chains driven by joint torques.
+//! The simulated world: the bar as a convex prism and the hand's three
+//! fingers as multibody (reduced-coordinate) chains driven by joint
+//! torques, in one of two rapier engines ([`crate::engine`] in the source).
 //!
 //! Design, with the reasons:
-//! - One rapier3d scene serves both modes. In planar mode the bar's motion
-//!   is locked to the twirling plane (rotation about x and y locked); the planar layout's joint axes all lie along z,
-//!   so its fingers move in the plane by construction. The CLI then picks
-//!   the mode at run time in one binary, and planar and 3D share every line
-//!   of contact, sensor and measurement code.
+//! - 3D mode runs rapier3d. Planar mode runs the same rapier3d scene with
+//!   the bar's rotation locked to the plane by default, or rapier2d in the
+//!   twirling plane (`physics.planar_engine = "rapier2d"`, about twice as
+//!   fast). Both engines build the same bodies from one [`HandSetup`], and
+//!   everything above them (contacts, sensors, measurement) is shared.
+//!   The measurements behind the default are in the crate docs' "Planar
+//!   mode".
 //! - Each finger is a fixed base and three links on revolute multibody
 //!   joints: FACTS.md measured under 0.1 mm of drift for multibody fingers
 //!   where impulse-joint fingers let the bar drift and spin. A link's frame
@@ -22,20 +25,19 @@
 //!   like a free roller (FACTS.md: free discs roll the bar out at once).
 //!   The fingertip collider lies along the bar for line contacts: for the
 //!   planar layout a capsule along the bar's axis at the end of the distal
-//!   link; for Stanford/JPL the distal link's own capsule, which runs along
-//!   the bar. Links 1 and 2 collide too: the bar touching them is the
-//!   "collision" failure.
+//!   link (a disc at that point in rapier2d); for Stanford/JPL the distal
+//!   link's own capsule, which runs along the bar. Links 1 and 2 collide
+//!   too: the bar touching them is the "collision" failure.
 //! - Contacts are stiffer than rapier's default (configurable natural
 //!   frequency, 300 Hz by default) and `length_unit` is 1 cm: the default
 //!   1 m allows 5 mm of penetration.
 
-use nalgebra::{Rotation3, Vector3};
-use rapier3d::prelude::*;
+use nalgebra::{Point3, Rotation3, Vector3};
 
 use crate::bar_section::BarSection;
-use crate::config::{HandLayoutKind, Mode, SimConfig};
+use crate::config::SimConfig;
 use crate::config_error::ConfigError;
-use crate::convert::{array_to_glam, rotation_to_glam, rotation_to_na, to_glam, to_na};
+use crate::engine::Engine;
 use crate::hand_setup::{HandSetup, hand_setup};
 use crate::sensors::JointSensors;
 
@@ -58,19 +60,6 @@ pub enum FingertipShape {
     Point,
 }
 
-/// The rapier bodies of one finger.
-#[derive(Debug, Clone)]
-pub(crate) struct FingerBodies {
-    /// Links 1, 2, 3 (base outward).
-    pub links: [RigidBodyHandle; 3],
-    /// The joint driving each link.
-    pub joints: [MultibodyJointHandle; 3],
-    /// Colliders of the distal link: its fingertip.
-    pub tip_colliders: Vec<ColliderHandle>,
-    /// Colliders of links 1 and 2.
-    pub link_colliders: [ColliderHandle; 2],
-}
-
 /// The bar's pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BarPose {
@@ -86,34 +75,13 @@ pub struct BarPose {
 
 /// The simulated world: bar, hand and the rapier state.
 pub struct Scene {
-    pub(crate) world: PhysicsWorld,
-    pub(crate) bar: RigidBodyHandle,
-    pub(crate) bar_collider: ColliderHandle,
-    pub(crate) fingers: [FingerBodies; 3],
+    pub(crate) engine: Engine,
     pub(crate) setup: HandSetup,
     pub(crate) section: BarSection,
     pub(crate) config: SimConfig,
     torques: [[f32; 3]; 3],
     bar_moment: Vector3<f32>,
     steps: u64,
-}
-
-fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
-    let p = &config.physics;
-    let softness = SpringCoefficients::new(p.contact_frequency_hz, p.contact_damping_ratio);
-    IntegrationParameters {
-        dt: p.dt_s,
-        contact_softness: softness,
-        static_contact_softness: softness,
-        num_solver_iterations: p.solver_iterations,
-        num_internal_pgs_iterations: p.pgs_iterations,
-        num_internal_stabilization_iterations: p.stabilization_iterations,
-        normalized_prediction_distance: p.prediction_distance_m / p.length_unit_m,
-        max_ccd_substeps: p.ccd_substeps,
-        contact_recycling: p.contact_recycling,
-        length_unit: p.length_unit_m,
-        ..IntegrationParameters::default()
-    }
 }
 
 impl Scene {
@@ -129,17 +97,9 @@ impl Scene {
     pub fn with_fingertip(config: &SimConfig, shape: FingertipShape) -> Result<Self, ConfigError> {
         let section = config.validate_fields()?;
         let setup = hand_setup(config, &section)?;
-        let mut world = PhysicsWorld::new();
-        world.gravity = array_to_glam(config.physics.gravity_m_s2);
-        world.integration_parameters = integration_parameters(config);
-
-        let (bar, bar_collider) = Self::insert_bar(&mut world, config, &section)?;
-        let fingers = [0, 1, 2].map(|i| Self::insert_finger(&mut world, config, &setup, i, shape));
+        let engine = Engine::new(config, &setup, &section, shape)?;
         Ok(Self {
-            world,
-            bar,
-            bar_collider,
-            fingers,
+            engine,
             setup,
             section,
             config: config.clone(),
@@ -147,170 +107,6 @@ impl Scene {
             bar_moment: Vector3::zeros(),
             steps: 0,
         })
-    }
-
-    fn insert_bar(
-        world: &mut PhysicsWorld,
-        config: &SimConfig,
-        section: &BarSection,
-    ) -> Result<(RigidBodyHandle, ColliderHandle), ConfigError> {
-        let half = 0.5 * config.bar.length_m;
-        let points: Vec<Vector> = section
-            .vertices()
-            .iter()
-            .flat_map(|v| {
-                [
-                    Vector::new(v[0], v[1], -half),
-                    Vector::new(v[0], v[1], half),
-                ]
-            })
-            .collect();
-        let collider = ColliderBuilder::convex_hull(&points)
-            .ok_or_else(|| {
-                ConfigError::new(
-                    "bar.shape",
-                    format!("{:?}", config.bar.shape),
-                    "no convex hull",
-                )
-            })?
-            .mass(config.bar.mass_kg)
-            // The finger's coefficient is the contact's: 1 x mu.
-            .friction(1.0)
-            .friction_combine_rule(CoefficientCombineRule::Multiply)
-            .restitution(0.0);
-        let mut body = RigidBodyBuilder::dynamic().can_sleep(false);
-        if config.mode == Mode::Planar {
-            // Translation along z stays free: locking it too leaves the
-            // contacts' friction along z acting on no degree of freedom
-            // (planar fingers cannot move along z either), and rapier's
-            // solver then fills it up to the friction limit, leaving none
-            // for the plane (measured: every fingertip at T = mu N along z,
-            // and the bar slid out under its own weight). Nothing pushes
-            // along z unless gravity does, and then friction holds the bar
-            // as it should.
-            body = body.locked_axes(LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y);
-        }
-        Ok(world.insert(body, collider))
-    }
-
-    fn insert_finger(
-        world: &mut PhysicsWorld,
-        config: &SimConfig,
-        setup: &HandSetup,
-        i: usize,
-        shape: FingertipShape,
-    ) -> FingerBodies {
-        let finger = &setup.geometry.fingers[i];
-        let h = &config.hand;
-        let base_pose = Pose::from_parts(
-            to_glam(&finger.base_position),
-            rotation_to_glam(&finger.base_rotation),
-        );
-        let base = world.insert_body(RigidBodyBuilder::fixed().pose(base_pose));
-        let mut links = [base; 3];
-        let mut joints = Vec::with_capacity(3);
-        let mut link_colliders = Vec::with_capacity(2);
-        let mut tip_colliders = Vec::new();
-        let mut parent = base;
-        for (j, joint) in finger.joints.iter().enumerate() {
-            let body =
-                world.insert_body(RigidBodyBuilder::dynamic().pose(base_pose).can_sleep(false));
-            let link = to_glam(&joint.link);
-            if j < 2 {
-                let c = ColliderBuilder::capsule_from_endpoints(Vector::ZERO, link, LINK_RADIUS_M)
-                    .mass(h.link_mass_kg[j])
-                    .sensor(!h.link_collisions)
-                    .friction(0.5)
-                    .restitution(0.0);
-                link_colliders.push(world.insert_collider(c, Some(body)));
-            } else {
-                let distal = link.normalize() * finger.distal_length;
-                let point =
-                    h.layout == HandLayoutKind::StanfordJpl && shape == FingertipShape::Point;
-                let shaft = if point {
-                    ColliderBuilder::ball(finger.fingertip_radius).translation(link)
-                } else {
-                    ColliderBuilder::capsule_from_endpoints(
-                        Vector::ZERO,
-                        distal,
-                        finger.fingertip_radius,
-                    )
-                }
-                .mass(h.link_mass_kg[j])
-                .friction(h.friction[i])
-                .friction_combine_rule(CoefficientCombineRule::Multiply)
-                .restitution(0.0);
-                tip_colliders.push(world.insert_collider(shaft, Some(body)));
-                if h.layout == HandLayoutKind::Planar && h.fingertip_line_length_m > 0.0 {
-                    // The line contact along the bar, at the nominal contact.
-                    let axis = to_glam(&joint.axis) * (0.5 * h.fingertip_line_length_m);
-                    let line = ColliderBuilder::capsule_from_endpoints(
-                        link - axis,
-                        link + axis,
-                        finger.fingertip_radius,
-                    )
-                    .density(0.0)
-                    .friction(h.friction[i])
-                    .friction_combine_rule(CoefficientCombineRule::Multiply)
-                    .restitution(0.0);
-                    tip_colliders.push(world.insert_collider(line, Some(body)));
-                }
-            }
-            // Joint j sits at the parent's link-(j-1) vector, in the
-            // parent's frame; the child's frame starts at the joint.
-            let anchor = if j == 0 {
-                Vector::ZERO
-            } else {
-                to_glam(&finger.joints[j - 1].link)
-            };
-            let revolute = RevoluteJointBuilder::new(to_glam(&joint.axis))
-                .local_anchor1(anchor)
-                .local_anchor2(Vector::ZERO)
-                .contacts_enabled(false);
-            let handle = world
-                .multibody_joints
-                .insert(parent, body, revolute, true)
-                .expect("a new link always joins its finger's chain");
-            joints.push(handle);
-            links[j] = body;
-            parent = body;
-        }
-        let joints: [MultibodyJointHandle; 3] = [joints[0], joints[1], joints[2]];
-        Self::pose_finger(world, &joints, &setup.initial_joint_angles[i], config);
-        FingerBodies {
-            links,
-            joints,
-            tip_colliders,
-            link_colliders: [link_colliders[0], link_colliders[1]],
-        }
-    }
-
-    /// Puts the chain at joint angles `q`, at rest, and sets its damping
-    /// and armature.
-    fn pose_finger(
-        world: &mut PhysicsWorld,
-        joints: &[MultibodyJointHandle; 3],
-        q: &[f32; 3],
-        config: &SimConfig,
-    ) {
-        let Some((mb, _)) = world.multibody_joints.get_mut(joints[0]) else {
-            return;
-        };
-        // The first forward kinematics fixes the root's type (a fixed base
-        // has no degrees of freedom); before it the base counts as free.
-        mb.forward_kinematics(&world.bodies, true);
-        let mut disp = vec![0.0; mb.ndofs()];
-        for (k, link) in mb.links().enumerate().skip(1) {
-            if let Some(d) = disp.get_mut(link.assembly_id()) {
-                *d = q[k - 1];
-            }
-        }
-        mb.apply_displacements(&disp);
-        mb.damping_mut().fill(config.hand.joint_damping_nms);
-        mb.armature_mut().fill(config.hand.joint_armature_kgm2);
-        mb.generalized_velocity_mut().fill(0.0);
-        mb.forward_kinematics(&world.bodies, false);
-        mb.update_rigid_bodies(&mut world.bodies, true);
     }
 
     /// Sets the joint torques (N m, thumb first, joint 1 first), held until
@@ -324,35 +120,6 @@ impl Scene {
         self.torques
     }
 
-    fn apply_torques(&mut self) {
-        for (f, finger) in self.fingers.iter().enumerate() {
-            for &link in &finger.links {
-                if let Some(rb) = self.world.bodies.get_mut(link) {
-                    rb.reset_torques(false);
-                }
-            }
-            for j in 0..3 {
-                let tau = self.torques[f][j];
-                if tau == 0.0 || !tau.is_finite() {
-                    continue;
-                }
-                let Some(child) = self.world.bodies.get(finger.links[j]) else {
-                    continue;
-                };
-                let axis =
-                    *child.rotation() * to_glam(&self.setup.geometry.fingers[f].joints[j].axis);
-                if let Some(rb) = self.world.bodies.get_mut(finger.links[j]) {
-                    rb.add_torque(axis * tau, false);
-                }
-                if j > 0
-                    && let Some(rb) = self.world.bodies.get_mut(finger.links[j - 1])
-                {
-                    rb.add_torque(-axis * tau, false);
-                }
-            }
-        }
-    }
-
     /// Sets an external moment on the bar (world, N m), held until changed:
     /// a disturbance for showing which grasps resist yaw. Zero by default.
     pub fn set_bar_moment(&mut self, moment: Vector3<f32>) {
@@ -361,15 +128,7 @@ impl Scene {
 
     /// Advances the physics by one step.
     pub fn step(&mut self) {
-        self.apply_torques();
-        if let Some(rb) = self.world.bodies.get_mut(self.bar) {
-            rb.reset_torques(false);
-            if self.bar_moment.iter().all(|m| m.is_finite()) && self.bar_moment != Vector3::zeros()
-            {
-                rb.add_torque(to_glam(&self.bar_moment), true);
-            }
-        }
-        self.world.step();
+        self.engine.step(&self.torques, &self.bar_moment);
         self.steps += 1;
     }
 
@@ -406,34 +165,15 @@ impl Scene {
     /// Ground truth: the bar's pose and velocity (never for the
     /// controller).
     pub fn bar_pose(&self) -> BarPose {
-        let rb = &self.world.bodies[self.bar];
-        BarPose {
-            position: to_na(rb.translation()),
-            rotation: rotation_to_na(*rb.rotation()),
-            linear_velocity: to_na(rb.linvel()),
-            angular_velocity: to_na(rb.angvel()),
-        }
+        self.engine.bar_pose()
     }
 
     /// What the hand's joint sensors read.
     pub fn joint_sensors(&self) -> JointSensors {
-        let mut q = [[0.0; 3]; 3];
-        let mut qd = [[0.0; 3]; 3];
-        for (f, finger) in self.fingers.iter().enumerate() {
-            for (j, handle) in finger.joints.iter().enumerate() {
-                if let Some((mb, id)) = self.world.multibody_joints.get(*handle)
-                    && let Some(link) = mb.link(id)
-                {
-                    // A revolute joint's one coordinate is its angle about
-                    // the joint frame's x axis (the given axis).
-                    q[f][j] = link.joint().coords()[3];
-                    qd[f][j] = mb.joint_velocity(link).get(0).copied().unwrap_or(0.0);
-                }
-            }
-        }
+        let (angles, velocities) = self.engine.joint_state();
         JointSensors {
-            angles: q,
-            velocities: qd,
+            angles,
+            velocities,
             tendon_tensions_n: None,
         }
     }
@@ -441,46 +181,16 @@ impl Scene {
     /// World position of finger `f`'s nominal fingertip point (ground
     /// truth from rapier's link pose).
     pub fn tip_position(&self, f: usize) -> Vector3<f32> {
-        let rb = &self.world.bodies[self.fingers[f].links[2]];
-        let link = to_glam(&self.setup.geometry.fingers[f].joints[2].link);
-        to_na(rb.position().transform_point(link))
+        let link = self.setup.geometry.fingers[f].joints[2].link;
+        self.engine
+            .link_pose(f, 2)
+            .map_or(Vector3::zeros(), |pose| (pose * Point3::from(link)).coords)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn default_physics_keeps_rapiers_own_solver_and_contact_settings() {
-        // The speed settings' defaults are rapier's, bit for bit, so that
-        // naming them changed no run.
-        let ours = integration_parameters(&SimConfig::default());
-        let rapier = IntegrationParameters {
-            length_unit: ours.length_unit,
-            ..IntegrationParameters::default()
-        };
-        assert_eq!(
-            ours.num_internal_pgs_iterations,
-            rapier.num_internal_pgs_iterations
-        );
-        assert_eq!(
-            ours.num_internal_stabilization_iterations,
-            rapier.num_internal_stabilization_iterations
-        );
-        assert_eq!(ours.max_ccd_substeps, rapier.max_ccd_substeps);
-        assert_eq!(ours.contact_recycling, rapier.contact_recycling);
-        assert_eq!(
-            ours.prediction_distance().to_bits(),
-            rapier.prediction_distance().to_bits()
-        );
-        // A setting reaches rapier.
-        let mut config = SimConfig::default();
-        config.physics.ccd_substeps = 0;
-        config.physics.pgs_iterations = 3;
-        let p = integration_parameters(&config);
-        assert_eq!((p.max_ccd_substeps, p.num_internal_pgs_iterations), (0, 3));
-    }
 
     #[test]
     fn rapier_chain_matches_core_kinematics_at_the_initial_posture() {
@@ -507,12 +217,7 @@ mod tests {
                     (scene.tip_position(f) - core_tip).norm() < 1e-5,
                     "{mode} finger {f}"
                 );
-                let (mb, _) = scene
-                    .world
-                    .multibody_joints
-                    .get(scene.fingers[f].joints[0])
-                    .unwrap();
-                assert_eq!(mb.ndofs(), 3);
+                assert_eq!(scene.engine.finger_dofs(f), 3);
             }
         }
     }

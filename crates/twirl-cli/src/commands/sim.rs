@@ -20,7 +20,7 @@ use twirl_cli::output::OutputFile;
 use twirl_cli::run::config::RunConfig;
 use twirl_cli::run::summary::RunSummary;
 use twirl_cli::run::{Run, RunError, paper_rates_hz};
-use twirl_sim::{BarShape, HandLayoutKind, Mode, SimConfig, TendonConfig};
+use twirl_sim::{BarShape, HandLayoutKind, Mode, PlanarEngine, SimConfig, TendonConfig};
 
 use crate::error::CliError;
 use crate::figures::{check, friction, print_stdout};
@@ -43,6 +43,24 @@ pub enum LayoutArg {
     /// The Stanford/JPL finger, its distal link lying along the bar (3d only).
     #[value(name = "stanford-jpl")]
     StanfordJpl,
+}
+
+/// `--planar-engine`: which rapier runs planar mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlanarEngineArg {
+    /// The bar locked to the plane in a rapier3d scene, where every planar claim was measured.
+    Rapier3d,
+    /// rapier2d in the twirling plane: about twice as fast, gravity in the plane only.
+    Rapier2d,
+}
+
+impl From<PlanarEngineArg> for PlanarEngine {
+    fn from(e: PlanarEngineArg) -> Self {
+        match e {
+            PlanarEngineArg::Rapier3d => PlanarEngine::Rapier3d,
+            PlanarEngineArg::Rapier2d => PlanarEngine::Rapier2d,
+        }
+    }
 }
 
 impl From<LayoutArg> for HandLayoutKind {
@@ -112,6 +130,11 @@ pub struct SimArgs {
     /// its contacts walk off the face) [default: planar]
     #[arg(long, value_enum)]
     pub layout: Option<LayoutArg>,
+    /// Which rapier runs planar mode: rapier3d (the bar locked to the plane in a 3D scene,
+    /// where every planar claim was measured) or rapier2d (about twice as fast; gravity in
+    /// the plane only). 3d mode always runs rapier3d [default: rapier3d]
+    #[arg(long, value_enum)]
+    pub planar_engine: Option<PlanarEngineArg>,
     /// The bar's cross-section [default: hex]
     #[arg(long, value_enum)]
     pub shape: Option<ShapeArg>,
@@ -204,6 +227,9 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
         let defaults = SimConfig::for_layout(config.sim.mode, layout.into());
         config.sim.hand.layout = defaults.hand.layout;
         config.sim.hand.finger_spacing_m = defaults.hand.finger_spacing_m;
+    }
+    if let Some(engine) = args.planar_engine {
+        config.sim.physics.planar_engine = engine.into();
     }
     if let Some(shape) = args.shape {
         config.sim.bar.shape = shape.shape();
@@ -299,6 +325,7 @@ fn source(args: &SimArgs) -> String {
     let flags: Vec<&str> = [
         ("--mode", args.mode.is_some()),
         ("--layout", args.layout.is_some()),
+        ("--planar-engine", args.planar_engine.is_some()),
         ("--shape", args.shape.is_some()),
         ("--mu", !args.mu.is_empty()),
         ("--finger-radius", args.finger_radius.is_some()),

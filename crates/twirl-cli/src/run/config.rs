@@ -323,7 +323,16 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "sim.hand.joint_armature_kgm2",
         "Reflected motor inertia added to every joint, kg m^2.",
     ),
-    ("sim.physics", "The physics engine (rapier3d)."),
+    (
+        "sim.physics",
+        "The physics engine: rapier3d in 3d mode, planar_engine in planar mode.",
+    ),
+    (
+        "sim.physics.planar_engine",
+        "Planar mode's engine: \"rapier3d\" (the bar locked to the plane in a 3D scene, where \
+         every planar claim was measured) or \"rapier2d\" (the twirling plane itself, about \
+         twice as fast; gravity in the plane only).",
+    ),
     ("sim.physics.dt_s", "Physics step, s (<= 0.01)."),
     (
         "sim.physics.gravity_m_s2",
