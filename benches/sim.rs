@@ -2,10 +2,9 @@
 //! per second (throughput in elements/s: one element is one step; the
 //! real-time factor is that number / 1000).
 //!
-//! Each bench runs three scenes: `planar` (the default planar scene,
-//! rapier2d), `planar rapier3d` (planar mode in the 3D scene,
-//! `physics.planar_engine = "rapier3d"`: the comparison behind the
-//! default) and `3d`.
+//! Each bench runs three scenes: `planar` (the default planar scene: the
+//! bar locked to the plane in rapier3d), `planar rapier2d` (planar mode in
+//! rapier2d, `physics.planar_engine = "rapier2d"`) and `3d`.
 //!
 //! - `physics step`: `Scene::step` (rapier's pipeline and the joint
 //!   torques) on those scenes while the
@@ -92,11 +91,11 @@ fn thread_cpu() -> Option<Duration> {
 /// The benched scenes, by name: both planar engines and 3D, defaults
 /// otherwise.
 fn scenes() -> [(&'static str, SimConfig); 3] {
-    let mut planar3d = SimConfig::for_mode(Mode::Planar);
-    planar3d.physics.planar_engine = PlanarEngine::Rapier3d;
+    let mut planar2d = SimConfig::for_mode(Mode::Planar);
+    planar2d.physics.planar_engine = PlanarEngine::Rapier2d;
     [
         ("planar", SimConfig::for_mode(Mode::Planar)),
-        ("planar rapier3d", planar3d),
+        ("planar rapier2d", planar2d),
         ("3d", SimConfig::for_mode(Mode::ThreeD)),
     ]
 }
