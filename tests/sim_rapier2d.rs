@@ -5,13 +5,16 @@
 //! The other planar tests run on the default, rapier3d: six of them fail
 //! their measured bounds on rapier2d (the crate docs' "Planar mode" lists
 //! them and the numbers), so this engine is an option, not the default.
+//! The reason is the contact, not the plane: the last test shows a
+//! one-point fingertip contact sliding almost freely while it loads, in
+//! either engine, where the line contact of rapier3d's planar scene holds.
 
 mod support;
 
 use twirl_servo::gait::GaitConfig;
 use twirl_sim::{
-    BarTracker, FailureLimits, HandLayoutKind, Mode, PinchGains, PinchHold, PlanarEngine, Scene,
-    SimConfig, Simulation, TwirlController, WRONG_FACE_DEG,
+    BarTracker, ContactPlacement, FailureLimits, HandLayoutKind, Mode, PinchGains, PinchHold,
+    PlanarEngine, Scene, SimConfig, Simulation, TwirlController, WRONG_FACE_DEG,
 };
 
 fn rapier2d() -> SimConfig {
@@ -106,4 +109,58 @@ fn what_the_plane_cannot_hold_is_refused_by_name() {
     // rapier3d's planar scene takes both.
     config.physics.planar_engine = PlanarEngine::Rapier3d;
     Scene::new(&config).unwrap();
+}
+
+/// Finger 2's friction (N) and slip speed along the face (m/s) over the
+/// first 3 steps of the two-finger pinch (thumb sprung, finger 2 pushing
+/// 1 N, finger 3 parked).
+fn loading_friction(edit: impl Fn(&mut SimConfig)) -> Vec<(f32, f32)> {
+    let mut config = SimConfig::for_mode(Mode::Planar);
+    let on = |face, along_m| ContactPlacement {
+        face,
+        along_m,
+        z_m: 0.0,
+    };
+    config.hand.contacts = Some([on(0, 0.0), on(3, 0.0), on(3, -0.007)]);
+    config.hand.placement_offset_m[2] = [0.0, 0.01, 0.0];
+    edit(&mut config);
+    let gains = PinchGains {
+        normal_force: [1.0, 1.0, 0.0],
+        normal_stiffness: [100.0, 0.0, 200.0],
+        ..PinchGains::default()
+    };
+    let mut scene = Scene::new(&config).unwrap();
+    let hold = PinchHold::new(scene.setup(), config.hand.layout, gains);
+    (0..3)
+        .map(|_| {
+            scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
+            scene.step();
+            let c = scene.finger_contact(1);
+            (c.tangential_force, c.slip_velocity.x.abs())
+        })
+        .collect()
+}
+
+#[test]
+fn a_one_point_contact_slides_while_it_loads_where_the_line_contact_holds() {
+    // rapier 0.36 with its stabilization sweep: measured, the line
+    // contact (2-5 points) stops finger 2 with 0.13 N of friction at once;
+    // one point (rapier2d's disc, or rapier3d's fingertip without its
+    // line) lets it slide at 11-17 mm/s with under 0.01 N, against the
+    // 0.5 N that mu = 0.5 allows at 1 N. Without the stabilization sweep
+    // rapier2d's point holds too (0.13 N), but that sweep is what settles
+    // the still grasp. If rapier changes this, the planar default is to be
+    // re-measured.
+    let line = loading_friction(|_| {});
+    assert!(line[0].0 > 0.1 && line[0].1 < 2e-3, "{line:?}");
+    let slides = |c: &[(f32, f32)]| c.iter().all(|&(t, v)| t < 0.01 && v > 5e-3);
+    let disc = loading_friction(|c| c.physics.planar_engine = PlanarEngine::Rapier2d);
+    assert!(slides(&disc), "{disc:?}");
+    let point_3d = loading_friction(|c| c.hand.fingertip_line_length_m = 0.0);
+    assert!(slides(&point_3d), "{point_3d:?}");
+    let unstabilized = loading_friction(|c| {
+        c.physics.planar_engine = PlanarEngine::Rapier2d;
+        c.physics.stabilization_iterations = 0;
+    });
+    assert!(unstabilized[0].0 > 0.1, "{unstabilized:?}");
 }

@@ -200,11 +200,11 @@ impl Default for HandConfig {
 
 /// Which rapier runs planar mode (`physics.planar_engine`).
 ///
-/// The default stays rapier3d: every planar test and claim was measured
-/// on it. rapier2d twirls the bar to the same target twice as fast, but
-/// the compliant two-finger scenes settle differently there (the crate
-/// docs' "Planar mode" lists what differs), and which engine is nearer the
-/// physics is not yet settled.
+/// The default stays rapier3d: rapier2d twirls the bar to the same target
+/// about twice as fast, but its fingertip touches the face at one point,
+/// and under rapier's stabilization sweep a one-point contact slides
+/// almost freely while it loads, where the line contact holds (the crate
+/// docs' "Planar mode" has the measurements).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanarEngine {
@@ -453,6 +453,20 @@ pub(crate) const TEST_HANDS: [(Mode, HandLayoutKind); 2] = [
     (Mode::Planar, HandLayoutKind::Planar),
     (Mode::ThreeD, HandLayoutKind::StanfordJpl),
 ];
+
+/// [`TEST_HANDS`]' configurations and the planar stand-in on rapier2d,
+/// each with a name for messages: the scenes whose engine-level behaviour
+/// the crate's tests check.
+#[cfg(test)]
+pub(crate) fn test_scenes() -> [(String, SimConfig); 3] {
+    let [a, b] = TEST_HANDS.map(|(mode, layout)| SimConfig::for_layout(mode, layout));
+    let mut planar2d = SimConfig::for_mode(Mode::Planar);
+    planar2d.physics.planar_engine = PlanarEngine::Rapier2d;
+    [a, b, planar2d].map(|c| {
+        let engine = if c.uses_rapier2d() { "2d" } else { "3d" };
+        (format!("{} on rapier{engine}", c.mode), c)
+    })
+}
 
 #[cfg(test)]
 mod tests {

@@ -68,12 +68,11 @@ impl TwirlController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::SimConfig;
 
     #[test]
     fn links_chain_from_the_base_to_the_fingertip_touching_the_bar() {
-        for (mode, layout) in crate::config::TEST_HANDS {
-            let scene = Scene::new(&SimConfig::for_layout(mode, layout)).unwrap();
+        for (mode, config) in crate::config::test_scenes() {
+            let scene = Scene::new(&config).unwrap();
             for f in 0..3 {
                 let s = scene.finger_shape(f).unwrap();
                 // Each link starts where the previous ends.

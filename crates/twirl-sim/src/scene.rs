@@ -194,8 +194,8 @@ mod tests {
 
     #[test]
     fn rapier_chain_matches_core_kinematics_at_the_initial_posture() {
-        for (mode, layout) in crate::config::TEST_HANDS {
-            let scene = Scene::new(&SimConfig::for_layout(mode, layout)).unwrap();
+        for (mode, config) in crate::config::test_scenes() {
+            let scene = Scene::new(&config).unwrap();
             let JointSensors {
                 angles: q,
                 velocities: qd,
