@@ -5,12 +5,12 @@
 //! The planar engine's world is the twirling plane (z = 0 in rapier2d):
 //! a vector keeps its x and y, a rotation is its angle about +z.
 
-use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 /// rapier3d's types.
 pub mod spatial {
     use super::*;
-    use rapier3d::math::{Rotation, Vector};
+    use rapier3d::math::{Pose, Rotation, Vector};
 
     /// nalgebra vector to rapier (glam) vector.
     #[inline]
@@ -45,12 +45,21 @@ pub mod spatial {
     pub fn array_to_glam(a: [f32; 3]) -> Vector {
         Vector::new(a[0], a[1], a[2])
     }
+
+    /// rapier (glam) pose to nalgebra isometry.
+    pub fn pose_to_na(pose: &Pose) -> Isometry3<f32> {
+        let q = pose.rotation;
+        Isometry3::from_parts(
+            Translation3::from(to_na(pose.translation)),
+            UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z)),
+        )
+    }
 }
 
 /// rapier2d's types: the twirling plane.
 pub mod planar {
     use super::*;
-    use rapier2d::math::Vector;
+    use rapier2d::math::{Pose, Vector};
 
     /// The in-plane part (x, y) of a nalgebra vector.
     #[inline]
@@ -75,6 +84,14 @@ pub mod planar {
     /// The rotation by `angle` rad about +z.
     pub fn rotation_to_na(angle: f32) -> Rotation3<f32> {
         Rotation3::from_axis_angle(&Vector3::z_axis(), angle)
+    }
+
+    /// A plane pose to a nalgebra isometry at height `z`.
+    pub fn pose_to_na(pose: &Pose, z: f32) -> Isometry3<f32> {
+        Isometry3::from_parts(
+            Translation3::from(to_na(pose.translation, z)),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), pose.rotation.angle()),
+        )
     }
 }
 

@@ -13,13 +13,13 @@
 //! bar are kept for reporting: each finger works in the plane through its
 //! base, and its contact points and link poses carry that z.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use rapier2d::prelude::*;
 
 use super::ContactImpulses;
-use super::convert::planar::{rotation_angle, rotation_to_na, to_glam, to_na};
+use super::convert::planar::{pose_to_na, rotation_angle, rotation_to_na, to_glam, to_na};
 use crate::bar_section::BarSection;
-use crate::config::{HandLayoutKind, SimConfig};
+use crate::config::SimConfig;
 use crate::config_error::ConfigError;
 use crate::hand_setup::HandSetup;
 use crate::scene::{BarPose, LINK_RADIUS_M};
@@ -38,6 +38,9 @@ struct FingerBodies {
     signs: [f32; 3],
     /// Height of the finger's plane along the bar, m.
     z: f32,
+    /// The rapier3d scene's fingertip cylinder in the distal link's frame:
+    /// its axis ends (m) and radius (m).
+    tip_cylinder: (Vector3<f32>, Vector3<f32>, f32),
     /// Colliders of the distal link: its fingertip.
     tip_colliders: Vec<ColliderHandle>,
     /// Colliders of links 1 and 2.
@@ -50,8 +53,6 @@ pub(crate) struct PlanarWorld {
     bar: RigidBodyHandle,
     bar_collider: ColliderHandle,
     fingers: [FingerBodies; 3],
-    setup: HandSetup,
-    line_length: f32,
 }
 
 /// The refusal of a hand this engine cannot build.
@@ -67,35 +68,25 @@ fn not_planar(value: impl std::fmt::Display, why: &str) -> ConfigError {
 
 impl PlanarWorld {
     /// Builds the bar and the fingers of `setup`, at rest. The hand must be
-    /// planar: every base turned about z only, every joint axis along +-z,
-    /// every link in the plane.
+    /// planar (`SimConfig::validate_fields` refuses other layouts): every
+    /// base turned about z only, every joint axis along +-z, every link in
+    /// the plane.
     pub fn new(
         config: &SimConfig,
         setup: &HandSetup,
         section: &BarSection,
     ) -> Result<Self, ConfigError> {
-        if config.hand.layout != HandLayoutKind::Planar {
-            return Err(not_planar("stanford_jpl", "not the planar layout"));
-        }
         let mut world = PhysicsWorld::new();
         let g = config.physics.gravity_m_s2;
         world.gravity = Vector::new(g[0], g[1]);
         world.integration_parameters = super::integration_parameters!(rapier2d, config);
         let (bar, bar_collider) = insert_bar(&mut world, config, section)?;
-        let mut fingers = Vec::with_capacity(3);
-        for i in 0..3 {
-            fingers.push(insert_finger(&mut world, config, setup, i)?);
-        }
-        let Ok(fingers) = <[FingerBodies; 3]>::try_from(fingers) else {
-            return Err(not_planar("planar", "not three fingers"));
-        };
+        let [a, b, c] = [0, 1, 2].map(|i| insert_finger(&mut world, config, setup, i));
         Ok(Self {
             world,
             bar,
             bar_collider,
-            fingers,
-            setup: setup.clone(),
-            line_length: config.hand.fingertip_line_length_m,
+            fingers: [a?, b?, c?],
         })
     }
 
@@ -163,35 +154,17 @@ impl PlanarWorld {
     pub fn link_pose(&self, f: usize, j: usize) -> Option<Isometry3<f32>> {
         let finger = self.fingers.get(f)?;
         let body = self.world.bodies.get(*finger.links.get(j)?)?;
-        Some(Isometry3::from_parts(
-            Translation3::from(to_na(body.translation(), finger.z)),
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), body.rotation().angle()),
-        ))
+        Some(pose_to_na(body.position(), finger.z))
     }
 
-    /// The rapier3d scene's fingertip cylinder, built from the distal
-    /// link's pose: the line along the bar at the nominal contact, or the
-    /// shaft itself when the line has no length.
     pub fn fingertip_segment(&self, f: usize) -> Option<(Vector3<f32>, Vector3<f32>, f32)> {
-        let geometry = self.setup.geometry.fingers.get(f)?;
+        let (a, b, radius) = self.fingers.get(f)?.tip_cylinder;
         let pose = self.link_pose(f, 2)?;
-        let tip = &geometry.joints[2];
-        if self.line_length > 0.0 {
-            let centre = pose * nalgebra::Point3::from(tip.link);
-            let half = pose.rotation * tip.axis * (0.5 * self.line_length);
-            Some((
-                centre.coords - half,
-                centre.coords + half,
-                geometry.fingertip_radius,
-            ))
-        } else {
-            let distal = tip.link.normalize() * geometry.distal_length;
-            Some((
-                pose.translation.vector,
-                (pose * nalgebra::Point3::from(distal)).coords,
-                geometry.fingertip_radius,
-            ))
-        }
+        Some((
+            (pose * Point3::from(a)).coords,
+            (pose * Point3::from(b)).coords,
+            radius,
+        ))
     }
 
     pub fn contact_impulses(&self, f: usize) -> (ContactImpulses, ContactImpulses) {
@@ -371,11 +344,23 @@ fn insert_finger(
         &[0, 1, 2].map(|j| q[j] * signs[j]),
         config
     );
+    let tip = &finger.joints[2];
+    // What rapier3d's planar scene collides with: the line along the bar
+    // at the nominal contact, or the shaft itself when the line has no
+    // length.
+    let tip_cylinder = if h.fingertip_line_length_m > 0.0 {
+        let half = tip.axis * (0.5 * h.fingertip_line_length_m);
+        (tip.link - half, tip.link + half, finger.fingertip_radius)
+    } else {
+        let distal = tip.link.normalize() * finger.distal_length;
+        (Vector3::zeros(), distal, finger.fingertip_radius)
+    };
     Ok(FingerBodies {
         links,
         joints,
         signs,
         z: finger.base_position.z,
+        tip_cylinder,
         tip_colliders,
         link_colliders: [link_colliders[0], link_colliders[1]],
     })

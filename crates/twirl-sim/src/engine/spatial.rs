@@ -11,11 +11,13 @@
 //!   link; for Stanford/JPL the distal link's own capsule, which runs along
 //!   the bar.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 
 use super::ContactImpulses;
-use super::convert::spatial::{array_to_glam, rotation_to_glam, rotation_to_na, to_glam, to_na};
+use super::convert::spatial::{
+    array_to_glam, pose_to_na, rotation_to_glam, rotation_to_na, to_glam, to_na,
+};
 use crate::bar_section::BarSection;
 use crate::config::{HandLayoutKind, Mode, SimConfig};
 use crate::config_error::ConfigError;
@@ -130,7 +132,7 @@ impl SpatialWorld {
 
     pub fn link_pose(&self, f: usize, j: usize) -> Option<Isometry3<f32>> {
         let body = self.world.bodies.get(*self.fingers.get(f)?.links.get(j)?)?;
-        Some(isometry(body.position()))
+        Some(pose_to_na(body.position()))
     }
 
     pub fn fingertip_segment(&self, f: usize) -> Option<(Vector3<f32>, Vector3<f32>, f32)> {
@@ -236,15 +238,6 @@ impl SpatialWorld {
             .get(self.fingers[f].joints[0])
             .map_or(0, |(mb, _)| mb.ndofs())
     }
-}
-
-/// A rapier pose as a nalgebra isometry.
-fn isometry(pose: &Pose) -> Isometry3<f32> {
-    let q = pose.rotation;
-    Isometry3::from_parts(
-        Translation3::from(to_na(pose.translation)),
-        UnitQuaternion::new_normalize(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z)),
-    )
 }
 
 fn insert_bar(
