@@ -2,6 +2,8 @@
 
 use core::fmt;
 
+use twirl_core::spherical::SphericalError;
+
 /// Why the gait refused a configuration or a tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum GaitError {
@@ -25,6 +27,14 @@ pub enum GaitError {
         /// What could not be found.
         what: &'static str,
     },
+    /// A finite tick gave a set point the force servo would refuse, such
+    /// as an angle overflowing f32 after a huge time step.
+    SetPoint {
+        /// The finger (0, 1, 2).
+        finger: usize,
+        /// What is wrong with its set point.
+        source: SphericalError,
+    },
 }
 
 impl fmt::Display for GaitError {
@@ -35,8 +45,16 @@ impl fmt::Display for GaitError {
             Self::Degenerate { what } => {
                 write!(f, "{what}: undefined for these fingertip positions")
             }
+            Self::SetPoint { finger, source } => write!(f, "finger {finger} set point: {source}"),
         }
     }
 }
 
-impl core::error::Error for GaitError {}
+impl core::error::Error for GaitError {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            Self::SetPoint { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}

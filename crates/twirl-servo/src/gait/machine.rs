@@ -185,7 +185,22 @@ impl Gait {
 
     /// One gait tick, `dt_s` after the last: advance the phase on time and
     /// on the senses, and return each finger's set point.
+    ///
+    /// # Errors
+    /// A non-finite or negative `dt_s` or sense, fingertips where a needed
+    /// direction is undefined, or a set point the servo would refuse (a
+    /// huge step or jolt overflowing f32). A tick that fails leaves the
+    /// gait as it was before the call.
     pub fn update(&mut self, dt_s: f32, senses: &Senses) -> Result<[FingerSetpoint; 3], GaitError> {
+        // Worked on a copy: a phase change can fail half way (new roles,
+        // old plans), and the next tick must not run from that.
+        let mut next = *self;
+        let out = next.tick(dt_s, senses)?;
+        *self = next;
+        Ok(out)
+    }
+
+    fn tick(&mut self, dt_s: f32, senses: &Senses) -> Result<[FingerSetpoint; 3], GaitError> {
         if !(dt_s.is_finite() && dt_s >= 0.0) {
             return Err(GaitError::Senses {
                 field: "dt_s",
@@ -220,6 +235,12 @@ impl Gait {
                 &orientation,
             )
         });
+        for (finger, setpoint) in out.iter().enumerate() {
+            setpoint
+                .spherical
+                .validate()
+                .map_err(|source| GaitError::SetPoint { finger, source })?;
+        }
         for blend in &mut self.blends {
             if blend.is_some_and(|b| b.done(ramp)) {
                 *blend = None;

@@ -486,8 +486,8 @@ fn an_object_estimate_replaces_the_centre_estimate() {
 
 proptest::proptest! {
     /// Fingertips jolted anywhere (wild numbers included) and any time
-    /// step, at any point of a run: an error, or finite set points that
-    /// the servo accepts. Never a panic.
+    /// step, at any point of a run: an error that leaves the gait as it
+    /// was, or finite set points that the servo accepts. Never a panic.
     #[test]
     fn any_senses_give_an_error_or_valid_setpoints(
         jolts in proptest::collection::vec(
@@ -507,6 +507,7 @@ proptest::proptest! {
         for (finger, jolt, dt) in jolts {
             let mut senses = bar.senses();
             senses.fingertips[finger] += Vector3::from(jolt);
+            let before = gait;
             match gait.update(dt, &senses) {
                 Ok(setpoints) => {
                     for sp in &setpoints {
@@ -516,8 +517,37 @@ proptest::proptest! {
                         }
                     }
                 }
-                Err(e) => proptest::prop_assert!(!e.to_string().is_empty()),
+                Err(e) => {
+                    proptest::prop_assert!(!e.to_string().is_empty());
+                    proptest::prop_assert_eq!(gait, before);
+                }
             }
         }
+    }
+}
+
+#[test]
+fn a_phase_change_that_fails_leaves_the_gait_as_it_was() {
+    // Found by the proptest below: at the end of the first sweep a jolt of
+    // 3.4e38 m along the bar with a step of 3.4e38 s timed the sweep out,
+    // turned the roles, then failed to plan the lift. The next, sane tick
+    // ran the old sweep plans at t = 3.4e38 s: theta_o = inf.
+    let config = GaitConfig::default();
+    let mut bar = Bar::new(&config);
+    let mut gait = Gait::new(config, &bar.senses()).unwrap();
+    while gait.status().phase != Phase::Sweep {
+        let senses = bar.senses();
+        let setpoints = gait.update(DT, &senses).unwrap();
+        bar.step(&gait, &setpoints, &senses);
+    }
+    let before = gait;
+    let mut jolted = bar.senses();
+    jolted.fingertips[0].z += f32::MAX;
+    assert!(gait.update(f32::MAX, &jolted).is_err());
+    assert_eq!(gait, before);
+    let setpoints = gait.update(0.0, &bar.senses()).unwrap();
+    assert_eq!(gait.status().phase, Phase::Sweep);
+    for sp in &setpoints {
+        assert!(sp.spherical.validate().is_ok(), "{sp:?}");
     }
 }
