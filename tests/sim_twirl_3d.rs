@@ -42,11 +42,13 @@ fn three_d_defaults_twirl_three_half_revolutions() {
     for r in &s.regrasps {
         assert!((r.rotation_deg - 60.0).abs() < 10.0, "{r:?}");
     }
-    // Free to yaw, the bar's long axis stays on the twirl axis.
-    // Measured 0.93 degrees at the default solver settings (1.9 at 2
-    // substeps), against the 10-degree yaw limit.
+    // Free to yaw, the bar's long axis stays on the twirl axis: within
+    // half the 10-degree yaw limit. This run measures 0.93 degrees, but
+    // the tilt is chaotic: with 10 um of placement noise the solver
+    // study's 30 runs of 12 regrasps had mean 2.0, sd 0.95, max 4.4
+    // degrees at these settings. A bound nearer 0.93 would test luck.
     let tilt = sim.tracker().max_tilt().to_degrees();
-    assert!(tilt < 2.5, "yawed {tilt} degrees");
+    assert!(tilt < 5.0, "yawed {tilt} degrees");
 }
 
 /// Each fingertip's contact point in the bar's frame, m.
