@@ -146,11 +146,11 @@ fn a_one_point_contact_slides_while_it_loads_where_the_line_contact_holds() {
     // rapier 0.36 with its stabilization sweep: measured, the line
     // contact (2-5 points) stops finger 2 with 0.13 N of friction at once;
     // one point (rapier2d's disc, or rapier3d's fingertip without its
-    // line) lets it slide at 11-17 mm/s with under 0.01 N, against the
+    // line) lets it slide at 10-16 mm/s with under 0.01 N, against the
     // 0.5 N that mu = 0.5 allows at 1 N. Without the stabilization sweep
-    // rapier2d's point holds too (0.13 N), but that sweep is what settles
-    // the still grasp. If rapier changes this, the planar default is to be
-    // re-measured.
+    // the point still slides from its second step; only with contact
+    // recycling off as well does it hold. If rapier changes this, the
+    // planar default is to be re-measured.
     let line = loading_friction(|_| {});
     assert!(line[0].0 > 0.1 && line[0].1 < 2e-3, "{line:?}");
     let slides = |c: &[(f32, f32)]| c.iter().all(|&(t, v)| t < 0.01 && v > 5e-3);
@@ -158,9 +158,18 @@ fn a_one_point_contact_slides_while_it_loads_where_the_line_contact_holds() {
     assert!(slides(&disc), "{disc:?}");
     let point_3d = loading_friction(|c| c.hand.fingertip_line_length_m = 0.0);
     assert!(slides(&point_3d), "{point_3d:?}");
-    let unstabilized = loading_friction(|c| {
+    let unstabilized = |c: &mut SimConfig| {
         c.physics.planar_engine = PlanarEngine::Rapier2d;
         c.physics.stabilization_iterations = 0;
+    };
+    let recycled = loading_friction(unstabilized);
+    assert!(recycled[2].1 > 5e-3, "{recycled:?}");
+    let fresh = loading_friction(|c| {
+        unstabilized(c);
+        c.physics.contact_recycling = false;
     });
-    assert!(unstabilized[0].0 > 0.1, "{unstabilized:?}");
+    assert!(
+        fresh[0].0 > 0.1 && fresh.iter().all(|&(_, v)| v < 1e-3),
+        "{fresh:?}"
+    );
 }

@@ -202,9 +202,9 @@ impl Default for HandConfig {
 ///
 /// The default stays rapier3d: rapier2d twirls the bar to the same target
 /// about twice as fast, but its fingertip touches the face at one point,
-/// and under rapier's stabilization sweep a one-point contact slides
-/// almost freely while it loads, where the line contact holds (the crate
-/// docs' "Planar mode" has the measurements).
+/// and in rapier 0.36 a one-point multibody contact slides almost freely
+/// while it loads, where the line contact holds (the crate docs' "Planar
+/// mode" has the measurements).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanarEngine {

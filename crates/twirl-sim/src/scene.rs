@@ -32,7 +32,7 @@
 //!   frequency, 300 Hz by default) and `length_unit` is 1 cm: the default
 //!   1 m allows 5 mm of penetration.
 
-use nalgebra::{Point3, Rotation3, Vector3};
+use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::bar_section::BarSection;
 use crate::config::SimConfig;
@@ -73,9 +73,28 @@ pub struct BarPose {
     pub angular_velocity: Vector3<f32>,
 }
 
+impl BarPose {
+    /// World from bar, as a rigid transform.
+    pub fn isometry(&self) -> Isometry3<f32> {
+        Isometry3::from_parts(
+            Translation3::from(self.position),
+            UnitQuaternion::from_rotation_matrix(&self.rotation),
+        )
+    }
+}
+
+/// The poses a step started from: the bar's and each distal link's (world
+/// from body), for the contact slip by finite difference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepStart {
+    pub bar: Isometry3<f32>,
+    pub tips: [Option<Isometry3<f32>>; 3],
+}
+
 /// The simulated world: bar, hand and the rapier state.
 pub struct Scene {
     pub(crate) engine: Engine,
+    pub(crate) step_start: Option<StepStart>,
     pub(crate) setup: HandSetup,
     pub(crate) section: BarSection,
     pub(crate) config: SimConfig,
@@ -100,6 +119,7 @@ impl Scene {
         let engine = Engine::new(config, &setup, &section, shape)?;
         Ok(Self {
             engine,
+            step_start: None,
             setup,
             section,
             config: config.clone(),
@@ -128,6 +148,10 @@ impl Scene {
 
     /// Advances the physics by one step.
     pub fn step(&mut self) {
+        self.step_start = Some(StepStart {
+            bar: self.engine.bar_pose().isometry(),
+            tips: [0, 1, 2].map(|f| self.engine.link_pose(f, 2)),
+        });
         self.engine.step(&self.torques, &self.bar_moment);
         self.steps += 1;
     }

@@ -177,15 +177,6 @@ impl Engine {
         }
     }
 
-    /// Velocity of the bar's material point at `point` (world, m) relative
-    /// to finger `f`'s distal link there, m/s.
-    pub fn bar_velocity_relative_to_tip(&self, f: usize, point: &Vector3<f32>) -> Vector3<f32> {
-        match self {
-            Engine::Spatial(w) => w.bar_velocity_relative_to_tip(f, point),
-            Engine::Planar(w) => w.bar_velocity_relative_to_tip(f, point),
-        }
-    }
-
     /// Degrees of freedom of finger `f`'s chain.
     #[cfg(test)]
     pub fn finger_dofs(&self, f: usize) -> usize {

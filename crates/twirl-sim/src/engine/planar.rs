@@ -218,13 +218,6 @@ impl PlanarWorld {
         }
     }
 
-    pub fn bar_velocity_relative_to_tip(&self, f: usize, point: &Vector3<f32>) -> Vector3<f32> {
-        let bar = &self.world.bodies[self.bar];
-        let tip = &self.world.bodies[self.fingers[f].links[2]];
-        let p = to_glam(point);
-        to_na(bar.velocity_at_point(p) - tip.velocity_at_point(p), 0.0)
-    }
-
     #[cfg(test)]
     pub fn finger_dofs(&self, f: usize) -> usize {
         self.world
