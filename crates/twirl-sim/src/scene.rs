@@ -1,6 +1,6 @@
 //! The simulated world: the bar as a convex prism and the hand's three
 //! fingers as multibody (reduced-coordinate) chains driven by joint
-//! torques, in one of two rapier engines ([`crate::engine`] in the source).
+//! torques, in one of two rapier engines (`src/engine/` in the source).
 //!
 //! Design, with the reasons:
 //! - 3D mode runs rapier3d. Planar mode runs the same rapier3d scene with
