@@ -49,11 +49,15 @@ fn offset_pinch(fingertip_radius_m: f32) -> (SimConfig, PinchGains) {
     support::opposed_pinch(config, [HALF_OFFSET_M; 2], [-0.009, 0.02])
 }
 
-/// Distance between the two pinching fingertips' lines of force, m.
+/// Distance between the two pinching fingertips' lines of force in the
+/// twirling plane (x-y), m. Figure 4-4's couple turns the bar in that
+/// plane; friction along the bar (z) makes the 3D lines skew by a couple
+/// about the in-plane axes that the planar lock carries, not this one.
 fn force_line_offset(scene: &Scene) -> f32 {
     let c = scene.contacts();
-    let direction = c[0].force.normalize();
-    let between: Vector3<f32> = c[1].point - c[0].point;
+    let in_plane = |v: Vector3<f32>| Vector3::new(v.x, v.y, 0.0);
+    let direction = in_plane(c[0].force).normalize();
+    let between = in_plane(c[1].point - c[0].point);
     (between - direction * between.dot(&direction)).norm()
 }
 
