@@ -79,7 +79,6 @@ impl Scene {
         let tangential = force - normal * force.dot(&normal);
         let relative = self.bar_velocity_relative_to_tip(f, &point);
         let slip_velocity = relative - normal * relative.dot(&normal);
-        let points = tip.points;
         FingerContact {
             touching: true,
             force,
@@ -88,7 +87,7 @@ impl Scene {
             normal,
             point,
             slip_velocity,
-            points,
+            points: tip.points,
             link_force,
         }
     }

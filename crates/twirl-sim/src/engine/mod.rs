@@ -100,6 +100,25 @@ pub(crate) struct ContactImpulses {
     pub points: usize,
 }
 
+impl ContactImpulses {
+    /// Adds one contact point at `point` (world, m): `on_bar` its impulse on
+    /// the bar (N s), `inward` the unit normal into the bar and
+    /// `normal_impulse` (N s, > 0) the weight of the point and the normal.
+    pub fn add_point(
+        &mut self,
+        on_bar: Vector3<f32>,
+        point: Vector3<f32>,
+        inward: Vector3<f32>,
+        normal_impulse: f32,
+    ) {
+        self.impulse += on_bar;
+        self.weighted_point += point * normal_impulse;
+        self.normals += inward * normal_impulse;
+        self.normal_impulse += normal_impulse;
+        self.points += 1;
+    }
+}
+
 /// The rapier world of a scene.
 pub(crate) enum Engine {
     /// rapier3d.

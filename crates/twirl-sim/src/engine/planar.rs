@@ -209,11 +209,12 @@ impl PlanarWorld {
                 let on_1 = dir1 * d.impulse + tangent * d.tangent_impulse.x;
                 let sign = if bar_first { 1.0 } else { -1.0 };
                 let world_point = c1.position().transform_point(point.local_p1);
-                acc.impulse += to_na(on_1 * sign, 0.0);
-                acc.weighted_point += to_na(world_point * d.impulse, z * d.impulse);
-                acc.normals += to_na(dir1 * (sign * d.impulse), 0.0);
-                acc.normal_impulse += d.impulse;
-                acc.points += 1;
+                acc.add_point(
+                    to_na(on_1 * sign, 0.0),
+                    to_na(world_point, z),
+                    to_na(dir1 * sign, 0.0),
+                    d.impulse,
+                );
             }
         }
     }

@@ -215,11 +215,12 @@ impl SpatialWorld {
                 let on_1 = dir1 * d.impulse + tangent;
                 let sign = if bar_first { 1.0 } else { -1.0 };
                 let world_point = c1.position().transform_point(point.local_p1);
-                acc.impulse += to_na(on_1 * sign);
-                acc.weighted_point += to_na(world_point * d.impulse);
-                acc.normals += to_na(dir1 * (sign * d.impulse));
-                acc.normal_impulse += d.impulse;
-                acc.points += 1;
+                acc.add_point(
+                    to_na(on_1 * sign),
+                    to_na(world_point),
+                    to_na(dir1 * sign),
+                    d.impulse,
+                );
             }
         }
     }
