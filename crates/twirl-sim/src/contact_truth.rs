@@ -111,6 +111,12 @@ impl Scene {
         )
     }
 
+    /// Normal force between fingers `a` and `b` (any link or fingertip of
+    /// one pressing on any of the other) during the last step, N.
+    pub fn finger_pair_force(&self, a: usize, b: usize) -> f32 {
+        self.engine.finger_pair_impulse(a, b) / self.dt_s()
+    }
+
     /// [`Scene::finger_contact`] for all three fingers.
     pub fn contacts(&self) -> [FingerContact; 3] {
         [0, 1, 2].map(|f| self.finger_contact(f))

@@ -7,7 +7,7 @@
 //! meeting, seen two ways: the bar pushing on a finger's links 1 or 2, or a
 //! fingertip pushing on the bar at a face it was never meant to touch. The
 //! gait hands one pair of parallel faces from finger to finger for good
-//! (FACTS.md), so the faces the fingers hold at the start are the only
+//! (twirl-servo's `gait` docs), so the faces the fingers hold at the start are the only
 //! right places; a fingertip whose contact normal, in the bar's frame,
 //! stays more than [`FailureLimits::wrong_face_deg`] from every one of them
 //! (and their opposites) has met a corner or the next face. Measured in
@@ -41,6 +41,9 @@ pub enum FailureMode {
     /// fingertip, or on a face other than those first held (see the module
     /// docs).
     Collision,
+    /// Two fingers pressed on each other (any link or fingertip of one on
+    /// any of the other) past the threshold for longer than its grace.
+    FingerCollision,
     /// No rotation progress for the set time.
     Jammed,
     /// Non-finite or runaway state.
@@ -53,6 +56,7 @@ impl fmt::Display for FailureMode {
             FailureMode::Dropped => "dropped",
             FailureMode::Yaw => "yaw",
             FailureMode::Collision => "collision",
+            FailureMode::FingerCollision => "finger_collision",
             FailureMode::Jammed => "jammed",
             FailureMode::Diverged => "diverged",
         })
@@ -104,6 +108,12 @@ pub struct FailureLimits {
     pub wrong_face_deg: f32,
     /// How long a fingertip may push on a wrong face before it counts, s.
     pub wrong_face_grace_s: f64,
+    /// Force between two fingers counted as a finger collision, N (0:
+    /// never). Off by default like the jam check; the CLI turns it on at
+    /// 0.05 N.
+    pub finger_collision_n: f32,
+    /// How long two fingers may press on each other past it, s.
+    pub finger_collision_grace_s: f64,
     /// Time without rotation progress counted as jammed, s (0: never).
     pub jam_time_s: f64,
     /// Rotation that counts as progress within `jam_time_s`, degrees.
@@ -121,6 +131,8 @@ impl Default for FailureLimits {
             collision_force_n: 0.05,
             wrong_face_deg: 0.0,
             wrong_face_grace_s: 0.05,
+            finger_collision_n: 0.0,
+            finger_collision_grace_s: 0.02,
             jam_time_s: 0.0,
             jam_progress_deg: 2.0,
             diverged_speed_m_s: 5.0,
@@ -138,6 +150,7 @@ pub struct FailureMonitor {
     /// Inward normals (bar frame) of the faces first held.
     held_normals: Vec<Vector3<f32>>,
     wrong_face_since: [Option<f64>; 3],
+    fingers_touching_since: Option<f64>,
 }
 
 impl FailureMonitor {
@@ -149,7 +162,36 @@ impl FailureMonitor {
             progress_mark: (0.0, 0.0),
             held_normals: Vec::new(),
             wrong_face_since: [None; 3],
+            fingers_touching_since: None,
         }
+    }
+
+    /// Checks the forces between the fingers (pairs 0-1, 0-2, 1-2, N) after
+    /// a step: a [`FailureMode::FingerCollision`] once a pair has pressed
+    /// past [`FailureLimits::finger_collision_n`] for longer than its grace.
+    pub fn check_fingers(&mut self, time_s: f64, pair_forces_n: [f32; 3]) -> Option<Failure> {
+        let l = &self.limits;
+        if l.finger_collision_n <= 0.0 {
+            return None;
+        }
+        const PAIRS: [(usize, usize); 3] = [(0, 1), (0, 2), (1, 2)];
+        let worst = (0..3).max_by(|&a, &b| pair_forces_n[a].total_cmp(&pair_forces_n[b]))?;
+        if pair_forces_n[worst] <= l.finger_collision_n {
+            self.fingers_touching_since = None;
+            return None;
+        }
+        let since = *self.fingers_touching_since.get_or_insert(time_s);
+        (time_s - since > l.finger_collision_grace_s).then(|| {
+            let (a, b) = PAIRS[worst];
+            Failure {
+                mode: FailureMode::FingerCollision,
+                time_s,
+                detail: format!(
+                    "fingers {a} and {b} press on each other with {:.2} N",
+                    pair_forces_n[worst]
+                ),
+            }
+        })
     }
 
     /// Checks the state after a step; the first failure found, if any.

@@ -196,6 +196,15 @@ impl Engine {
         }
     }
 
+    /// Normal impulse between fingers `a` and `b` (any link or fingertip
+    /// of one on any of the other) over the last step, N s.
+    pub fn finger_pair_impulse(&self, a: usize, b: usize) -> f32 {
+        match self {
+            Engine::Spatial(w) => w.finger_pair_impulse(a, b),
+            Engine::Planar(w) => w.finger_pair_impulse(a, b),
+        }
+    }
+
     /// Degrees of freedom of finger `f`'s chain.
     #[cfg(test)]
     pub fn finger_dofs(&self, f: usize) -> usize {

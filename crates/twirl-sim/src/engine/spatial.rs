@@ -169,6 +169,35 @@ impl SpatialWorld {
         (tip, links)
     }
 
+    /// Normal impulse, summed over the step's substeps and contact points,
+    /// between any collider of finger `a` and any of finger `b`, N s.
+    pub fn finger_pair_impulse(&self, a: usize, b: usize) -> f32 {
+        let colliders = |f: &FingerBodies| {
+            f.tip_colliders
+                .iter()
+                .chain(f.link_colliders.iter())
+                .copied()
+                .collect::<Vec<_>>()
+        };
+        let (ca, cb) = (colliders(&self.fingers[a]), colliders(&self.fingers[b]));
+        let mut sum = 0.0;
+        for &x in &ca {
+            for &y in &cb {
+                let Some(pair) = self.world.narrow_phase.contact_pair(x, y) else {
+                    continue;
+                };
+                for manifold in pair.solver_manifolds() {
+                    sum += manifold
+                        .points
+                        .iter()
+                        .map(|p| p.data.impulse.max(0.0))
+                        .sum::<f32>();
+                }
+            }
+        }
+        sum
+    }
+
     /// Adds the impulses on the bar from collider `other`.
     ///
     /// rapier stores, per contact point, the normal impulse summed over the
