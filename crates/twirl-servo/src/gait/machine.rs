@@ -165,7 +165,7 @@ impl Gait {
     pub fn statics(&self) -> StaticsLabels {
         let Roles { h, p, q } = self.roles;
         match (self.phase, self.config.fixed_finger) {
-            (Phase::Lift | Phase::Travel, _) => StaticsLabels::Pinch {
+            (Phase::Lift | Phase::Travel | Phase::Roll, _) => StaticsLabels::Pinch {
                 fingers: [p, q],
                 free: h,
             },
@@ -179,7 +179,7 @@ impl Gait {
                 fixed: p,
                 disturbance: q,
             },
-            (Phase::Sweep, _) => StaticsLabels::CommandedRotation,
+            (Phase::Sweep | Phase::Slip, _) => StaticsLabels::CommandedRotation,
         }
     }
 
@@ -302,7 +302,7 @@ impl Gait {
         let Roles { h, p, q } = self.roles;
         let x = &senses.fingertips;
         let mut e = match self.phase {
-            Phase::Lift | Phase::Travel | Phase::Land => {
+            Phase::Lift | Phase::Travel | Phase::Land | Phase::Roll => {
                 // H is off the bar: P and Q alone, one on each face. The
                 // chord between them turns with the bar.
                 let chord = self.plane.direction(&(x[q] - x[p]), "P-Q chord")?;
@@ -312,7 +312,7 @@ impl Gait {
                     normal: self.plane.rotate(&self.start_normal, turn),
                 }
             }
-            Phase::Sweep => {
+            Phase::Sweep | Phase::Slip => {
                 // H and Q share the landing face, P is alone on the other.
                 let normal = self.face_normal(&x[h], &x[q], &x[p])?;
                 Estimate {

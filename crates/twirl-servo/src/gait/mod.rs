@@ -1,23 +1,86 @@
-//! The twirling gait (Figures 2-4 and 3-3).
+//! The twirling gaits (Figures 2-4 and 3-3).
 //!
-//! A state machine that turns the controller's own senses (fingertips from
-//! joint angles, their velocities, phase time) into one spherical set point
-//! per finger each tick. Every operation is a spherical set point: an
-//! origin (a fingertip, a world point, or the bar's centre estimated from
-//! the fingertips), r_o, theta_o, phi_o, a bias force and gains. It never
-//! reads the bar's pose; an object-pose estimate and tactile contact
-//! locations are accepted in [`Senses`] for later (the first replaces the
-//! centre estimate; the second is unused).
+//! State machines that turn the controller's own senses (fingertips from
+//! joint angles, their velocities, each fingertip's turn, phase time) into
+//! one spherical set point per finger each tick (eqs 14-19). They never
+//! read the bar's pose; an object-pose estimate and tactile contact
+//! locations are accepted in [`Senses`] for later.
 //!
-//! # The default: the third planar spike (FACTS.md)
+//! Both gaits keep one parallel pair of bar faces for good and hand it
+//! from finger to finger. In each regrasp (60 degrees of bar turn, three a
+//! half turn, six a revolution) the roles are H (brought around), P (the
+//! other finger on H's face) and Q (alone on the opposite face); next
+//! regrasp H becomes P, Q becomes H, P becomes Q ([`Roles::next`]).
+//! Defaults: H = 2, P = 1, Q = 0 (the thumb alone), counter-clockwise.
+//! Sixty degrees a regrasp is forced by the three-finger role cycle on a
+//! hexagon's face pair, and kept on other bars.
 //!
-//! Fingers keep one parallel pair of bar faces for good and hand them to
-//! one another. In each regrasp (nominally 60 degrees of bar turn, three
-//! regrasps a half turn, six a revolution) the roles are
-//! H (brought around), P (the other finger on H's face) and Q (alone on the
-//! opposite face); next regrasp H becomes P, Q becomes H, P becomes Q
-//! ([`Roles::next`]). Defaults: H = 2, P = 1, Q = 0 (the thumb alone),
-//! counter-clockwise turn.
+//! # The paper gait ([`PaperGait`], the default)
+//!
+//! Only Figure 3-3's three operations, one per finger at a time:
+//!
+//! | phase | ends | H | P (the pivot) | Q (the roller) |
+//! |---|---|---|---|---|
+//! | Lift | `lift_time_s` | off its face, about the centre estimate | pinch toward Q (origin on Q) | pinch toward P (origin on P) |
+//! | Roll | `roll_time_s` | brought around: out past the corners, round the bar against the twirl, in to just outside its landing point | carries its fingertip round the centre estimate by the commanded roll | rolls about P: its origin rides on P's fingertip, theta swept by the roll |
+//! | Land | H on Q's face and still, or `land_max_time_s` | comes down `landing_offset_m` behind P's foot, its push toward P ramped in | as Roll | as Roll |
+//! | Slip | the bar's turn rate about P below `slip_stop_rate_rad_per_s` | section 2's finger 1: F1r toward P | finger 2: a stiff world hold | finger 3: F3 (radial and about P) |
+//!
+//! The roll is "rolling about the next higher number finger" (Q about P,
+//! Figure 2-4's roll about finger 3): while exactly two fingers hold, Q's
+//! spherical origin rides on P's fingertip, as section 3 says an origin can
+//! ("attached to a moving finger"), and its theta is swept. The roll is
+//! commanded to the regrasp angle less the slip the design expects, less
+//! how far the face pair is ahead of its nominal world angle (measured
+//! exactly from H and P on one face), so an over- or under-turn is taken
+//! back next regrasp. The slip is Figure 2-3's motion: when H regrabs, it
+//! pushes toward P ("when finger one regrabs the object, the motion
+//! described by Figure 2-3 is obtained"), Q's F3 turns the bar about P and
+//! H slides along its face until the turn stops by itself. The statics
+//! labels are section 2's: pusher H, fixed P, disturbance Q
+//! ([`PaperGait::statics`]).
+//!
+//! Design decisions the paper leaves open, and why:
+//! - Where the bar turns. Rolling about P's fingertip carries the bar's
+//!   centre round by about the pinch width times the roll (20 mm a
+//!   regrasp here), out of a real hand's workspace. P therefore carries
+//!   its fingertip round the centre estimate (`recentre`, 1 by default),
+//!   and brings the estimate back home, so the bar turns in place; Q still
+//!   rolls about P. At `recentre = 0` P stands still and the bar turns
+//!   about it.
+//! - The contacts must creep. At the slip's end the pusher and Q share a
+//!   face; next regrasp Q lifts (it is H) and the pusher is P, and the old
+//!   P is the new Q, behind the pusher's foot by where the pusher stopped.
+//!   For the next slip Q must again sit ahead of the next pusher by a
+//!   fingertip diameter: each regrasp Q's contact has to move along its face,
+//!   relative to P's foot, by more than 2 r_f. A rolling contact moves by
+//!   r_f times the bar's turn relative to the fingertip's, so over a 55
+//!   degree roll Q and P between them turn about 120 degrees against the
+//!   bar, whatever r_f is. Each finger's distal link therefore lands leaned
+//!   `landing_tilt_rad` toward behind and leaves, as a roller, leaned as far
+//!   ahead; the hand starts in that pattern (twirl-sim's `paper_leans` and
+//!   `paper_contacts`). Q's share is set each regrasp from where the
+//!   fingertips show it starts (`roller_end_ahead_m`), and P's from where
+//!   the carried centre estimate puts it (`pivot_offset_m`).
+//! - The bar's turn is estimated from the P-Q chord with both contacts
+//!   rolling by the fingertips' own turns (joint angles); the place along
+//!   the faces, which no fingertip observes, is carried by dead reckoning
+//!   from one regrasp to the next.
+//!
+//! What moves the bar, measured in twirl-sim (planar, 40 mm hexagon, r_f
+//! 5 mm, mu 0.5; README): about 92 % of each regrasp's turn comes from the
+//! roll, 1 to 6 degrees from the slip, a degree or two from the landing.
+//! The paper's hand managed "about 3 half revolutions"; this one turns 5 to
+//! 14 regrasps before a finger meets a corner or the bar wanders off
+//! (README's robustness section has the distribution).
+//!
+//! # The sweep gait ([`Gait`], the comparison)
+//!
+//! Not the paper's strategy: after the same bring-around, all three
+//! fingers turn the bar about a fixed world point with every contact
+//! sticking, stopped at the face pair's nominal world angle. It runs on
+//! every layout (the Stanford/JPL finger has no spare joint for the paper
+//! gait's leans).
 //!
 //! | phase | ends | H | P | Q |
 //! |---|---|---|---|---|
@@ -31,29 +94,15 @@
 //!   pushing 1 N against P's 1 N, Q (a position hold) had nothing left to
 //!   push and came off the bar; the bar was then dropped.
 //! - The sweep turns every finger about the anchor, the start grasp's
-//!   centre estimate, a fixed world point, not about the estimate of the
-//!   moment: about a point computed from the fingertips themselves the
-//!   grasp's translation is unrestrained, and the bar drifted 9 mm in one
-//!   sweep. Each finger's place relative to the current estimate is kept,
-//!   so a drift from the start is pulled back at 200 N/m.
+//!   centre estimate, a fixed world point: about a point computed from the
+//!   fingertips themselves the grasp's translation is unrestrained, and the
+//!   bar drifted 9 mm in one sweep.
 //! - `landing_offset_m` (10.5 mm, with the simulator's pair spacing the
 //!   same) must equal how far a sweep moves the lone finger's contact along
 //!   its face relative to the pair's: the locked fingertips roll about
-//!   5 mm each way in 60 degrees. Then the grasp at each regrasp's start
-//!   repeats the first; 12 mm landed H on the face's corner.
+//!   5 mm each way in 60 degrees. 12 mm landed H on the face's corner.
 //!
-//! The centre estimate: midway between the pinched faces and, along them,
-//! midway between the pair's midpoint and the lone finger (exact for the
-//! nominal layout, the plain centroid is not: FACTS.md found it drifts).
-//! While H is off the bar the estimate rides on the P-Q chord, turning with
-//! it. The sweep's stop is the world-angle correction that kept the spike's
-//! pattern fixed: the landing face's direction, read from the H-Q line (two
-//! fingertips on one face), is compared with its nominal direction, the
-//! start grasp's turned by 60 degrees a regrasp, so an over- or under-turn
-//! is taken back in the next regrasp. No trigonometry runs per tick: sweeps
-//! and stops use dot and cross products; angles are found at phase changes.
-//!
-//! # Mapping to the paper
+//! # The sweep gait's mapping to the paper
 //!
 //! The paper's three operations (Figure 3-3) are the three roles:
 //! H = "bringing a finger around to the other side of the object",
@@ -65,13 +114,13 @@
 //! does, Q = P - 1 and P = Q + 1 (mod 3), so "next lower" and "next higher"
 //! hold literally, and as roles pass on each finger runs BringAround, then
 //! ForceTowardNextLower, then RollAboutNextHigher, the paper's order.
-//! FACTS.md's reading of the table agrees: in phase a, H = a, Q = a + 1,
-//! P = a + 2.
+//! Read as a table of phases, Figure 3-3 gives the same: in phase a,
+//! H = a, Q = a + 1, P = a + 2.
 //!
 //! Section 2's fingers ([`StaticsLabels`], from [`Gait::statics`]):
 //! - Lift and Travel: the two-finger case, P and Q pinching on parallel
 //!   faces (two fingers hold only there below mu = tan 30).
-//! - Land, default ([`FixedFinger::Q`], the spike): finger 2 (fixed) = Q,
+//! - Land, default ([`FixedFinger::Q`]): finger 2 (fixed) = Q,
 //!   the position hold; finger 1 (pusher) = P, whose force is specified
 //!   along the line toward Q with its sideways force a reaction; finger 3
 //!   (disturbance) = H, on the fixed finger's side (the eq 12 case).
@@ -82,15 +131,7 @@
 //! - Sweep: all three servo about the centre and the bar turns by command,
 //!   not by slip at a pusher: no section 2 label.
 //!
-//! Why the default departs from the paper's Figure 2-3 motion: turning the
-//! bar by slip about the fixed finger did not stop by itself and, when
-//! tuned to, failed by the second regrasp as the wrong finger slipped
-//! (second spike); turning about a contact also carries the bar's centre
-//! round, out of a real hand's workspace. A commanded sweep about the
-//! centre with the world-angle stop turned 60.0 degrees a regrasp for 30 of
-//! 30 regrasps, each fingertip inside its own sector.
-//!
-//! Which finger slips: this gait does not agree with the paper. In the
+//! Which finger slips: the sweep gait does not agree with the paper. In the
 //! simulator's Land phase (the only three-finger phase with section 2's
 //! labels) the bar turns a degree or two about the pusher P, and the one
 //! that slides (0.3-1 mm) is the fixed finger Q, the position hold; the
@@ -128,10 +169,35 @@
 //! // P (finger 1) pushes toward Q (the thumb) with 1 N.
 //! assert_eq!(setpoints[1].origin, twirl_servo::force_servo::Origin::Fingertip(0));
 //! ```
+//!
+//! The paper gait from its pattern's first grasp: the roller (the thumb)
+//! rides on the pivot (finger 1) from the first tick, and once the lift is
+//! over the roll begins.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use twirl_servo::force_servo::Origin;
+//! use twirl_servo::gait::{PaperConfig, PaperGait, Phase, Senses};
+//! let tips = [
+//!     Vector3::new(0.0037, -0.025, 0.0),
+//!     Vector3::new(-0.0037, 0.025, 0.0),
+//!     Vector3::new(0.0073, 0.025, 0.0),
+//! ];
+//! let senses = Senses::from_fingertips(tips, [Vector3::zeros(); 3]);
+//! let mut gait = PaperGait::new(PaperConfig::default(), &senses).unwrap();
+//! let setpoints = gait.update(0.001, &senses).unwrap();
+//! assert_eq!(setpoints[0].origin, Origin::Fingertip(1));
+//! for _ in 0..100 {
+//!     gait.update(0.001, &senses).unwrap();
+//! }
+//! assert_eq!(gait.phase(), Phase::Roll);
+//! ```
 
 mod config;
 mod error;
 mod machine;
+mod paper;
+mod paper_config;
 mod plan;
 mod plane;
 mod roles;
@@ -141,8 +207,12 @@ mod transition;
 pub use config::{GaitConfig, TwirlDirection};
 pub use error::GaitError;
 pub use machine::{Gait, GaitStatus, SweepEnd};
+pub use paper::{PaperGait, PaperStatus};
+pub use paper_config::PaperConfig;
 pub use roles::{FixedFinger, Operation, Phase, Role, Roles, StaticsLabels};
 pub use senses::Senses;
 
+#[cfg(test)]
+mod paper_tests;
 #[cfg(test)]
 mod tests;

@@ -1,7 +1,7 @@
 //! Who does what in a regrasp: roles, the paper's operations, and
 //! section 2's finger labels.
 
-/// The roles of one regrasp (FACTS.md, third spike): `h` is brought
+/// The roles of one regrasp (see the module docs): `h` is brought
 /// around, `p` is the other finger on h's face, `q` is alone on the
 /// opposite face. Finger indices 0-2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -103,17 +103,23 @@ pub enum Phase {
     /// H lands beside Q, pushing; one finger holds position.
     Land,
     /// All three turn the bar about its estimated centre until the sensed
-    /// stop.
+    /// stop (the sweep gait).
     Sweep,
+    /// Q rolls the bar about P while H is brought around (the paper gait).
+    Roll,
+    /// H pushes toward P, Q pushes the bar about P, and the bar turns
+    /// about P while H slides, until H's force is back in its cone (the
+    /// paper gait's Figure 2-3 motion).
+    Slip,
 }
 
 /// Which finger holds position while H lands: the one that section 2 calls
 /// finger 2, the fixed finger.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FixedFinger {
-    /// Q, as the third spike did (the default: it worked, 30 of 30).
+    /// Q (the sweep gait's default: it worked, 30 of 30 regrasps).
     Q,
-    /// P, as the paper's reading in FACTS.md has it (H pushes toward P, Q
+    /// P, the paper's reading (H pushes toward P, Q
     /// is the disturbance): for comparing in the simulator.
     P,
 }

@@ -14,6 +14,11 @@ pub struct Senses {
     pub fingertips: [Vector3<f32>; 3],
     /// Their velocities `J q'`, m/s.
     pub fingertip_velocities: [Vector3<f32>; 3],
+    /// A direction fixed to each fingertip's body, world (unit): the
+    /// distal link's direction where it crosses the bar's axis, else its
+    /// pad direction. How it turns about the bar's axis is how far the
+    /// fingertip cylinder turns, which sets how far a contact rolls.
+    pub fingertip_references: [Vector3<f32>; 3],
     /// Joint torques, N m (from tendon tensions or the servo), when known.
     /// Unused by the default gait's conditions; here for contact sensing.
     pub joint_torques: Option<[Vector3<f32>; 3]>,
@@ -23,7 +28,7 @@ pub struct Senses {
     /// gait's fingertip estimate of the bar's centre.
     pub object: Option<ObjectEstimate>,
     /// Tactile contact locations: reserved for correcting landings (the
-    /// open-loop gait's weak point, FACTS.md); the default gait ignores them.
+    /// open-loop gait's weak point); the default gait ignores them.
     pub contacts: [Option<ContactLocation>; 3],
 }
 
@@ -36,6 +41,7 @@ impl Senses {
         Self {
             fingertips,
             fingertip_velocities,
+            fingertip_references: [Vector3::x(); 3],
             joint_torques: None,
             tendon_tensions: None,
             object: None,
@@ -45,7 +51,19 @@ impl Senses {
 
     /// The fingertips and velocities of a servo's [`HandPose`].
     pub fn from_pose(pose: &HandPose) -> Self {
-        Self::from_fingertips(pose.fingertips(), pose.fingertip_velocities)
+        let references = pose.kinematics.map(|k| {
+            // A distal link along the bar (the Stanford/JPL twirling pose)
+            // turns about the axis as its pad does.
+            if k.distal_direction.z.abs() < 0.9 {
+                k.distal_direction
+            } else {
+                k.pad_direction
+            }
+        });
+        Self {
+            fingertip_references: references,
+            ..Self::from_fingertips(pose.fingertips(), pose.fingertip_velocities)
+        }
     }
 
     pub(super) fn validate(&self) -> Result<(), GaitError> {
@@ -53,6 +71,8 @@ impl Senses {
         check_entries("fingertips", self.fingertips.iter().flatten()).map_err(senses)?;
         let velocities = self.fingertip_velocities.iter().flatten();
         check_entries("fingertip_velocities", velocities).map_err(senses)?;
+        let references = self.fingertip_references.iter().flatten();
+        check_entries("fingertip_references", references).map_err(senses)?;
         if let Some(object) = &self.object {
             check_entries("object", object.pose.translation.vector.iter()).map_err(senses)?;
         }

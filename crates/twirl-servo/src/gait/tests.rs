@@ -1,7 +1,7 @@
 //! The gait driven by a synthetic bar: fingertips in contact ride a rigid
 //! hexagon that turns exactly as the sweep commands and creeps its contacts
 //! back along the faces by half the landing offset each regrasp (as the
-//! spike's did, which makes the pattern periodic); a free finger sits on
+//! simulator's does, which makes the pattern periodic); a free finger sits on
 //! its commanded target. Only fingertip positions reach the gait.
 
 use super::*;
@@ -89,6 +89,7 @@ impl Bar {
             Phase::Lift | Phase::Travel => {
                 self.tips[h] = Tip::Free(target(&setpoints[h], senses));
             }
+            Phase::Roll | Phase::Slip => unreachable!("the sweep gait has no {:?}", status.phase),
             Phase::Land => {
                 // H comes down on its target, onto Q's face.
                 let Tip::Contact { normal, .. } = self.tips[q] else {
@@ -204,7 +205,7 @@ fn six_regrasps_turn_the_bar_a_revolution_by_the_sensed_stop() {
 #[test]
 fn each_fingertip_stays_in_its_own_sector() {
     // Hand-feasible: no finger circles the bar (157.5 degrees each here;
-    // the spike's fingers kept to 146-167).
+    // the simulated fingers keep to 146-167).
     let log = run(GaitConfig::default(), 12);
     for f in 0..3 {
         let start = log[0].tips[f].y.atan2(log[0].tips[f].x);
@@ -303,7 +304,7 @@ fn roles_of_each_phase_match_the_statics_fingers() {
                     }
                     match fixed_finger {
                         FixedFinger::Q => assert_eq!((pusher, fixed, disturbance), (p, q, h)),
-                        // FACTS.md's reading of the paper: pusher a, fixed
+                        // The gait docs' reading of the paper: pusher a, fixed
                         // a + 2, disturbance a + 1, with a = H.
                         FixedFinger::P => {
                             assert_eq!((pusher, fixed, disturbance), (h, p, q));

@@ -1,0 +1,307 @@
+//! The paper gait's configuration: every number with its unit, default and
+//! why. The object-dependent ones (forces, landing offset, wrist rates,
+//! expected slip) are derived from the bar and the fingertips by the
+//! design in [`super::paper_design`]; the rest are tuning.
+
+use core::f32::consts::FRAC_PI_3;
+
+use nalgebra::Rotation3;
+use twirl_core::finite::{NotFinite, check_entries};
+
+use super::config::TwirlDirection;
+use super::error::GaitError;
+use super::roles::Roles;
+
+/// The paper gait's configuration. Distances m, forces N, stiffness N/m,
+/// damping N s/m, times s, angles rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperConfig {
+    /// World to spherical-frame rotation; the frame's z is the bar's axis.
+    pub orientation: Rotation3<f32>,
+    /// The sense the bar turns in.
+    pub direction: TwirlDirection,
+    /// The roles of the first regrasp: H (brought around) and P (the roll's
+    /// pivot) on one face, Q (the roller) alone on the opposite one.
+    /// Default H = 2, P = 1, Q = 0: in phase a of Figure 3-3 finger a is
+    /// brought around, a + 1 rolls about a + 2.
+    pub first_roles: Roles,
+    /// Distance between the pinched parallel faces, m.
+    pub pinch_width_m: f32,
+    /// Length of each pinched face, m.
+    pub face_length_m: f32,
+    /// r_f, the fingertip cylinder's radius: the servo's fingertip point
+    /// sits this far outside the face it touches, m.
+    pub fingertip_radius_m: f32,
+    /// The friction coefficient the controller assumes at every contact.
+    pub nominal_mu: f32,
+    /// The turn of one regrasp: 60 degrees, the paper's.
+    pub regrasp_angle_rad: f32,
+    /// The Figure 2-3 rotation the design expects from each slip, rad; the
+    /// roll is commanded to the regrasp angle less this.
+    pub expected_slip_rad: f32,
+    /// P and Q's pinch toward each other while two fingers hold, N.
+    pub pinch_force_n: f32,
+    /// F1r: the pusher's force toward the fixed finger in the slip, N.
+    pub push_force_n: f32,
+    /// F3r: the disturbance finger's force toward the fixed finger, N.
+    pub disturbance_radial_n: f32,
+    /// F3theta: the disturbance finger's force about the fixed finger in
+    /// the twirl's sense, N.
+    pub disturbance_tangential_n: f32,
+    /// Where H lands: this far behind the pivot's foot on the landing
+    /// face, along the face, fingertip line, m ("behind" is against the
+    /// way the pusher slides).
+    pub landing_offset_m: f32,
+    /// Where the pivot's contact sits on its face at a regrasp's start,
+    /// from the face's middle in the sliding sense, m: the design's
+    /// pattern. Used only to place the centre estimate for H's travel.
+    pub pivot_offset_m: f32,
+    /// The pivot's fingertip turn as a fraction of the bar's (1: it turns
+    /// with the bar, so its contact does not roll along the face).
+    pub pivot_follow: f32,
+    /// How far a regrasp may move the pivot's fraction from
+    /// `pivot_follow` to creep its contact back to the pattern's place
+    /// (`pivot_offset_m`), which the fingertips do not observe but the
+    /// carried centre estimate does.
+    pub pivot_follow_band: f32,
+    /// How much of the roll's swing of the bar's centre the pivot takes
+    /// back, 0 to 1: at 0 the pivot's fingertip stands still and the bar
+    /// turns about it (its centre swings by about the pinch width times
+    /// the roll); at 1 the pivot carries its fingertip round the estimated
+    /// centre so that the bar turns in place, and brings that estimate back
+    /// to where it was at the first regrasp (undoing the slips' swings).
+    /// The roller rides on the pivot either way.
+    pub recentre: f32,
+    /// The roller's fingertip turn as a fraction of the bar's, at most
+    /// (below 0: it turns against the bar, rolling its contact forward
+    /// along the face). Each regrasp sets the fraction that rolls the
+    /// roller to `roller_end_ahead_m` at the roll's end, from where the
+    /// fingertips show it starts, clamped to this and `roller_follow_min`.
+    pub roller_follow: f32,
+    /// The least roller fraction a regrasp may set (the most a roller
+    /// turns against the bar; its distal link must stay off the face).
+    pub roller_follow_min: f32,
+    /// Where the roller should sit at the roll's end: this far ahead of the
+    /// pivot's foot on its face, m. Steers the grasp's place along the
+    /// faces, which nothing else observes or holds.
+    pub roller_end_ahead_m: f32,
+    /// How far the landing finger's distal link leans from the landing
+    /// face's normal, toward the side behind, rad.
+    pub landing_tilt_rad: f32,
+    /// Distal-link hold stiffness for a finger with a spare wrist, N m/rad.
+    pub wrist_stiffness_nm_per_rad: f32,
+    /// Its damping, N m s/rad.
+    pub wrist_damping_nms_per_rad: f32,
+    /// Stiffness of a held coordinate (the pinch sideways, the fixed
+    /// finger, the pusher's line), N/m.
+    pub hold_stiffness_n_per_m: f32,
+    /// Stiffness of the pusher's line about the fixed finger in the slip
+    /// (its theta), N/m: 0 leaves F1 the paper's pure push toward the
+    /// fixed finger, free to slide wherever the bar takes it.
+    pub pusher_line_stiffness_n_per_m: f32,
+    /// Stiffness of the fixed finger's world hold in the slip, N/m.
+    pub fixed_stiffness_n_per_m: f32,
+    /// Stiffness of a moving finger (H's travel, the roll), N/m.
+    pub move_stiffness_n_per_m: f32,
+    /// Damping of every set point, N s/m.
+    pub damping_ns_per_m: f32,
+    /// How long a finger's command takes to move from one operation to
+    /// the next, s.
+    pub ramp_time_s: f32,
+    /// Lift duration, s.
+    pub lift_time_s: f32,
+    /// How far H lifts off its face, m.
+    pub lift_distance_m: f32,
+    /// Roll duration (H travels meanwhile), s.
+    pub roll_time_s: f32,
+    /// H's clearance beyond the bar's corners while it travels, m.
+    pub travel_clearance_m: f32,
+    /// Where H's travel ends, outside the landing face, m.
+    pub approach_clearance_m: f32,
+    /// Land at least this long, s.
+    pub land_min_time_s: f32,
+    /// Land at most this long, s.
+    pub land_max_time_s: f32,
+    /// H has landed when its fingertip is this close to the landing face's
+    /// fingertip line, m.
+    pub contact_tolerance_m: f32,
+    /// ... and slower than this, m/s.
+    pub settle_speed_m_per_s: f32,
+    /// How long the disturbance force takes to build up, s.
+    pub disturbance_ramp_s: f32,
+    /// The slip has stopped when the disturbance finger turns about the
+    /// fixed finger slower than this, rad/s ...
+    pub slip_stop_rate_rad_per_s: f32,
+    /// ... for this long, s.
+    pub slip_settle_s: f32,
+    /// The slip phase ends after this long even if the bar still turns
+    /// (a guard: the failure monitor names a stuck bar), s.
+    pub slip_max_time_s: f32,
+}
+
+impl Default for PaperConfig {
+    /// The design for the 40 mm hexagon, r_f 5 mm, mu 0.5
+    /// ([`super::paper_design`]).
+    fn default() -> Self {
+        Self {
+            orientation: Rotation3::identity(),
+            direction: TwirlDirection::CounterClockwise,
+            first_roles: Roles { h: 2, p: 1, q: 0 },
+            pinch_width_m: 0.04,
+            face_length_m: 0.04 / 1.732_050_8,
+            fingertip_radius_m: 0.005,
+            nominal_mu: 0.5,
+            regrasp_angle_rad: FRAC_PI_3,
+            expected_slip_rad: 5.5_f32.to_radians(),
+            pinch_force_n: 1.0,
+            push_force_n: 1.2,
+            disturbance_radial_n: 2.5,
+            disturbance_tangential_n: 0.3,
+            landing_offset_m: 0.0123,
+            pivot_offset_m: -0.0037,
+            pivot_follow: 1.0,
+            pivot_follow_band: 0.4,
+            recentre: 1.0,
+            roller_follow: 0.0,
+            roller_follow_min: -1.3,
+            roller_end_ahead_m: 0.0024,
+            landing_tilt_rad: 63.0_f32.to_radians(),
+            wrist_stiffness_nm_per_rad: 0.05,
+            wrist_damping_nms_per_rad: 5e-4,
+            hold_stiffness_n_per_m: 800.0,
+            pusher_line_stiffness_n_per_m: 800.0,
+            fixed_stiffness_n_per_m: 2000.0,
+            move_stiffness_n_per_m: 400.0,
+            damping_ns_per_m: 2.0,
+            ramp_time_s: 0.05,
+            lift_time_s: 0.1,
+            lift_distance_m: 0.006,
+            roll_time_s: 1.0,
+            travel_clearance_m: 0.006,
+            approach_clearance_m: 0.004,
+            land_min_time_s: 0.08,
+            land_max_time_s: 0.3,
+            contact_tolerance_m: 0.001,
+            settle_speed_m_per_s: 0.01,
+            disturbance_ramp_s: 0.15,
+            slip_stop_rate_rad_per_s: 2.0_f32.to_radians(),
+            slip_settle_s: 0.05,
+            slip_max_time_s: 1.5,
+        }
+    }
+}
+
+impl PaperConfig {
+    /// The distance between the fingertip lines of the two pinched faces:
+    /// W + 2 r_f, m.
+    pub(super) fn tip_width_m(&self) -> f32 {
+        self.pinch_width_m + 2.0 * self.fingertip_radius_m
+    }
+
+    /// Checks every field against its range.
+    pub fn validate(&self) -> Result<(), GaitError> {
+        let positive = [
+            ("pinch_width_m", self.pinch_width_m),
+            ("face_length_m", self.face_length_m),
+            ("nominal_mu", self.nominal_mu),
+            ("regrasp_angle_rad", self.regrasp_angle_rad),
+            ("push_force_n", self.push_force_n),
+            ("disturbance_radial_n", self.disturbance_radial_n),
+            ("lift_time_s", self.lift_time_s),
+            ("roll_time_s", self.roll_time_s),
+            ("land_max_time_s", self.land_max_time_s),
+            ("slip_max_time_s", self.slip_max_time_s),
+            ("slip_stop_rate_rad_per_s", self.slip_stop_rate_rad_per_s),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(GaitError::Config { field, value });
+            }
+        }
+        let non_negative = [
+            ("fingertip_radius_m", self.fingertip_radius_m),
+            ("expected_slip_rad", self.expected_slip_rad),
+            ("pinch_force_n", self.pinch_force_n),
+            ("disturbance_tangential_n", self.disturbance_tangential_n),
+            ("landing_offset_m", self.landing_offset_m),
+            ("landing_tilt_rad", self.landing_tilt_rad),
+            (
+                "wrist_stiffness_nm_per_rad",
+                self.wrist_stiffness_nm_per_rad,
+            ),
+            ("wrist_damping_nms_per_rad", self.wrist_damping_nms_per_rad),
+            ("hold_stiffness_n_per_m", self.hold_stiffness_n_per_m),
+            ("fixed_stiffness_n_per_m", self.fixed_stiffness_n_per_m),
+            ("move_stiffness_n_per_m", self.move_stiffness_n_per_m),
+            (
+                "pusher_line_stiffness_n_per_m",
+                self.pusher_line_stiffness_n_per_m,
+            ),
+            ("damping_ns_per_m", self.damping_ns_per_m),
+            ("ramp_time_s", self.ramp_time_s),
+            ("lift_distance_m", self.lift_distance_m),
+            ("travel_clearance_m", self.travel_clearance_m),
+            ("approach_clearance_m", self.approach_clearance_m),
+            ("land_min_time_s", self.land_min_time_s),
+            ("contact_tolerance_m", self.contact_tolerance_m),
+            ("settle_speed_m_per_s", self.settle_speed_m_per_s),
+            ("disturbance_ramp_s", self.disturbance_ramp_s),
+            ("slip_settle_s", self.slip_settle_s),
+            ("pivot_follow_band", self.pivot_follow_band),
+        ];
+        for (field, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(GaitError::Config { field, value });
+            }
+        }
+        for (field, value) in [
+            ("pivot_offset_m", self.pivot_offset_m),
+            ("pivot_follow", self.pivot_follow),
+            ("roller_follow", self.roller_follow),
+            ("roller_follow_min", self.roller_follow_min),
+            ("roller_end_ahead_m", self.roller_end_ahead_m),
+        ] {
+            if !value.is_finite() {
+                return Err(GaitError::Config { field, value });
+            }
+        }
+        if self.roller_follow_min > self.roller_follow {
+            return Err(GaitError::Config {
+                field: "roller_follow_min",
+                value: self.roller_follow_min,
+            });
+        }
+        if !(0.0..=1.0).contains(&self.recentre) {
+            return Err(GaitError::Config {
+                field: "recentre",
+                value: self.recentre,
+            });
+        }
+        if self.regrasp_angle_rad >= core::f32::consts::PI {
+            return Err(GaitError::Config {
+                field: "regrasp_angle_rad",
+                value: self.regrasp_angle_rad,
+            });
+        }
+        if self.expected_slip_rad >= self.regrasp_angle_rad {
+            return Err(GaitError::Config {
+                field: "expected_slip_rad",
+                value: self.expected_slip_rad,
+            });
+        }
+        if self.land_min_time_s > self.land_max_time_s {
+            return Err(GaitError::Config {
+                field: "land_min_time_s",
+                value: self.land_min_time_s,
+            });
+        }
+        if !self.first_roles.is_permutation() {
+            return Err(GaitError::Config {
+                field: "first_roles.h",
+                value: self.first_roles.h as f32,
+            });
+        }
+        check_entries("orientation", self.orientation.matrix().iter())
+            .map_err(|NotFinite { field, value }| GaitError::Config { field, value })
+    }
+}

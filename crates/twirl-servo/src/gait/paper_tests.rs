@@ -1,0 +1,151 @@
+//! The paper gait's behaviour on fixed senses: its refusals, its role
+//! cycle, and the continuity of its set points across phase changes.
+
+use nalgebra::Vector3;
+use std::vec::Vec;
+
+use super::{GaitError, Operation, PaperConfig, PaperGait, Phase, Roles, Senses};
+use crate::force_servo::{FingerSetpoint, Origin};
+
+/// The pattern's first grasp: the thumb alone on the -y face, fingers 1
+/// (the pivot) and 2 on +y, fingertips r_f = 5 mm off the 40 mm pinch.
+fn pattern() -> Senses {
+    let tips = [
+        Vector3::new(0.0037, -0.025, 0.0),
+        Vector3::new(-0.0037, 0.025, 0.0),
+        Vector3::new(0.0073, 0.025, 0.0),
+    ];
+    Senses::from_fingertips(tips, [Vector3::zeros(); 3])
+}
+
+fn origin_at(sp: &FingerSetpoint, senses: &Senses) -> Vector3<f32> {
+    match sp.origin {
+        Origin::World(w) => w,
+        Origin::Fingertip(j) => senses.fingertips[j],
+        Origin::ObjectCentre => Vector3::zeros(),
+    }
+}
+
+/// A change that spoils a configuration, and the field it spoils.
+type Spoil = (fn(&mut PaperConfig), &'static str);
+
+#[test]
+fn a_bad_configuration_is_refused_naming_its_field() {
+    let cases: [Spoil; 5] = [
+        (|c| c.push_force_n = f32::NAN, "push_force_n"),
+        (|c| c.recentre = 1.5, "recentre"),
+        (|c| c.roller_follow_min = 0.5, "roller_follow_min"),
+        (
+            |c| c.expected_slip_rad = c.regrasp_angle_rad,
+            "expected_slip_rad",
+        ),
+        (|c| c.pivot_follow_band = -0.1, "pivot_follow_band"),
+    ];
+    for (spoil, field) in cases {
+        let mut c = PaperConfig::default();
+        spoil(&mut c);
+        match PaperGait::new(c, &pattern()) {
+            Err(GaitError::Config { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("{field}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_non_finite_sense_is_an_error_and_leaves_the_gait_as_it_was() {
+    let mut gait = PaperGait::new(PaperConfig::default(), &pattern()).unwrap();
+    gait.update(0.001, &pattern()).unwrap();
+    let before = gait;
+    let mut bad = pattern();
+    bad.fingertips[2].x = f32::NAN;
+    assert!(matches!(
+        gait.update(0.001, &bad),
+        Err(GaitError::Senses { .. })
+    ));
+    assert_eq!(gait, before);
+    assert!(matches!(
+        gait.update(f32::INFINITY, &pattern()),
+        Err(GaitError::Senses { field: "dt_s", .. })
+    ));
+    assert_eq!(gait, before);
+}
+
+#[test]
+fn the_roller_rides_on_the_pivot_and_the_roles_pass_on() {
+    let senses = pattern();
+    let mut gait = PaperGait::new(PaperConfig::default(), &senses).unwrap();
+    let first = gait.roles();
+    assert_eq!(first, Roles { h: 2, p: 1, q: 0 });
+    let mut phases = Vec::new();
+    // On senses that never change, the landing and the slip end by their
+    // time limits; the regrasp still runs its four phases in order.
+    for _ in 0..5000 {
+        let sp = gait.update(0.001, &senses).unwrap();
+        if gait.regrasp() > 0 {
+            break;
+        }
+        if phases.last() != Some(&gait.phase()) {
+            phases.push(gait.phase());
+        }
+        let Roles { p, q, .. } = gait.roles();
+        // Q rolls about P (its origin on P's fingertip) all regrasp.
+        assert_eq!(sp[q].origin, Origin::Fingertip(p), "{:?}", gait.phase());
+        assert_eq!(
+            gait.operations()[q],
+            Operation::RollAboutNextHigher,
+            "{:?}",
+            gait.phase()
+        );
+        if gait.phase() == Phase::Slip {
+            // Section 2's labels: H pushes toward the fixed P.
+            assert_eq!(gait.slip_labels(), Some((2, 1, 0)));
+            let (f1r, f3) = gait.slip_load().unwrap();
+            assert!(f1r > 0.0 && f3.norm() > 0.0);
+        } else {
+            assert_eq!(gait.slip_labels(), None);
+        }
+    }
+    assert_eq!(
+        phases,
+        [Phase::Lift, Phase::Roll, Phase::Land, Phase::Slip],
+        "one regrasp's phases"
+    );
+    assert_eq!(gait.regrasp(), 1);
+    assert_eq!(gait.roles(), first.next());
+}
+
+#[test]
+fn every_target_moves_continuously_across_the_phase_changes() {
+    let senses = pattern();
+    let mut gait = PaperGait::new(PaperConfig::default(), &senses).unwrap();
+    let mut last: Option<[Vector3<f32>; 3]> = None;
+    let mut worst = 0.0f32;
+    // The first regrasp: on fixed senses no finger ever reaches its target,
+    // so later regrasps start from commands far from the fingertips (the
+    // pusher's landing point on the other side of the bar), and their
+    // blends, continuous still, cover centimetres in a ramp.
+    for _ in 0..5000 {
+        let sp = gait.update(0.001, &senses).unwrap();
+        if gait.regrasp() > 0 {
+            break;
+        }
+        let now = [0, 1, 2].map(|f| sp[f].cartesian_target(&origin_at(&sp[f], &senses)).unwrap());
+        for f in 0..3 {
+            assert!(now[f].iter().all(|v| v.is_finite()));
+            assert!(sp[f].spherical.bias.iter().all(|v| v.is_finite()));
+        }
+        if let Some(prev) = last {
+            for f in 0..3 {
+                worst = worst.max((now[f] - prev[f]).norm());
+            }
+        }
+        last = Some(now);
+    }
+    // 1 ms ticks: the fastest target (H going round, about 0.4 m/s) moves
+    // under a millimetre a tick; a jump at a phase change would be
+    // centimetres.
+    assert!(
+        worst < 1e-3,
+        "largest step of a target in one tick: {worst} m"
+    );
+}
