@@ -64,6 +64,7 @@ impl HandController for Scripted {
                 fixed: 0,
                 disturbance: 2,
             }),
+            ..Progress::default()
         }
     }
 }

@@ -54,7 +54,7 @@ impl FromStr for Mode {
 pub enum HandLayoutKind {
     /// Three in-plane links per finger, all joint axes along the bar: the
     /// honest stand-in that can sweep round the bar in the plane
-    /// (FACTS.md, third spike). Its fingertip is a capsule lying along the
+    /// (crates/twirl-core's `PlanarHandLayout`). Its fingertip is a capsule lying along the
     /// bar at the end of the distal link.
     #[default]
     Planar,
@@ -150,6 +150,13 @@ pub struct HandConfig {
     /// bottom face (inward normal +y), fingers 2 and 3 at -+spacing/2 on
     /// the face opposite.
     pub contacts: Option<[ContactPlacement; 3]>,
+    /// How far each finger's distal link leans from its contact's normal in
+    /// the initial posture, counter-clockwise about the bar's axis (+z),
+    /// degrees; under 85 either way (beyond, the link lies on the face).
+    /// Planar layout only. `None` (the default): none, or, in `twirl sim`
+    /// with the paper gait, the leans its pattern starts from
+    /// ([`crate::gait_choice::paper_leans`]).
+    pub distal_lean_deg: Option<[f32; 3]>,
     /// Placement error of each fingertip, added to its nominal contact in
     /// world coordinates, m.
     pub placement_offset_m: [[f32; 3]; 3],
@@ -158,7 +165,7 @@ pub struct HandConfig {
     pub placement_noise_m: f32,
     /// Whether links 1 and 2 collide with the bar (the bar touching them is
     /// the "collision" failure). Off, they pass through it, as in the
-    /// third planar spike, where only the distal capsule collided.
+    /// first planar hand, where only the distal capsule collided.
     pub link_collisions: bool,
     /// Mass of links 1, 2, 3 (the same for every finger), kg.
     pub link_mass_kg: [f32; 3],
@@ -187,6 +194,7 @@ impl Default for HandConfig {
             finger_spacing_m: 0.0105,
             elbow: crate::hand_setup::Elbow::Auto,
             contacts: None,
+            distal_lean_deg: None,
             placement_offset_m: [[0.0; 3]; 3],
             placement_noise_m: 0.0,
             link_collisions: true,
@@ -232,7 +240,7 @@ pub struct PhysicsConfig {
     pub gravity_m_s2: [f32; 3],
     /// Natural frequency of the contact constraint, Hz: its stiffness. At
     /// rapier's 30 Hz the fingertips sank about 3 mm and the articulated
-    /// gait failed at once; 300 Hz sinks about 0.3 mm (FACTS.md).
+    /// gait failed at once; 300 Hz sinks about 0.3 mm (measured here).
     pub contact_frequency_hz: f32,
     /// Damping ratio of the contact constraint.
     pub contact_damping_ratio: f32,
@@ -365,6 +373,24 @@ impl SimConfig {
         for (i, offset) in h.placement_offset_m.iter().enumerate() {
             for (c, v) in offset.iter().enumerate() {
                 finite(&format!("hand.placement_offset_m[{i}][{c}]"), *v)?;
+            }
+        }
+        for (i, lean) in h.distal_lean_deg.iter().flatten().enumerate() {
+            let field = format!("hand.distal_lean_deg[{i}]");
+            finite(&field, *lean)?;
+            if lean.abs() >= 85.0 {
+                return Err(ConfigError::new(
+                    field,
+                    lean,
+                    "must be under 85 degrees either way: beyond, the distal link lies on the face",
+                ));
+            }
+            if *lean != 0.0 && h.layout != HandLayoutKind::Planar {
+                return Err(ConfigError::new(
+                    field,
+                    lean,
+                    "only the planar layout's distal link can lean: the Stanford/JPL fingertip lies along the bar",
+                ));
             }
         }
         for (i, m) in h.link_mass_kg.iter().enumerate() {

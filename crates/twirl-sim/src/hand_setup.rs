@@ -240,7 +240,11 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         };
         let q = match h.layout {
             HandLayoutKind::Planar => finger
-                .inverse_kinematics_planar(&tip, &normals[i], elbow)
+                .inverse_kinematics_planar(
+                    &tip,
+                    &lean(&normals[i], h.distal_lean_deg.map_or(0.0, |l| l[i])),
+                    elbow,
+                )
                 .map_err(|e| reach_error(&e))?,
             HandLayoutKind::StanfordJpl => {
                 if tip.z != 0.0 {
@@ -267,6 +271,16 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         normals,
         faces: placements.map(|p| p.face),
     })
+}
+
+/// `direction` turned `degrees` counter-clockwise about +z.
+fn lean(direction: &Vector3<f32>, degrees: f32) -> Vector3<f32> {
+    let (s, c) = degrees.to_radians().sin_cos();
+    Vector3::new(
+        c * direction.x - s * direction.y,
+        s * direction.x + c * direction.y,
+        direction.z,
+    )
 }
 
 #[cfg(test)]
@@ -415,7 +429,7 @@ mod sector_tests {
     use crate::scene::LINK_RADIUS_M;
 
     /// Half the width of each finger's sector about its centre, rad: 85
-    /// degrees, past the third planar spike's widest (167 degrees).
+    /// degrees, past the widest the planar sweep gait's fingers reach (167 degrees).
     const HALF_SECTOR: f32 = 85.0 * core::f32::consts::PI / 180.0;
     /// Finger `f`'s sector, in 35 polar angles about the bar, rad.
     fn sector(f: usize) -> impl Iterator<Item = f32> {

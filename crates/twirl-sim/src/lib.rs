@@ -9,6 +9,7 @@ pub mod config_error;
 pub mod contact_truth;
 mod engine;
 pub mod failure;
+pub mod gait_choice;
 pub mod hand_setup;
 pub mod hold;
 pub mod line_contact;
@@ -31,13 +32,18 @@ pub use config::{
 pub use config_error::ConfigError;
 pub use contact_truth::FingerContact;
 pub use failure::{Failure, FailureLimits, FailureMode, FailureMonitor, WRONG_FACE_DEG};
+pub use gait_choice::{
+    GaitKind, GaitSettings, PaperSettings, paper_config, paper_contacts, paper_leans,
+};
 pub use hand_setup::{Elbow, HandSetup};
 pub use hold::{PinchGains, PinchHold};
 pub use line_contact::LineContactGains;
 pub use observe::{CapsulePose, FingerShape};
 pub use scene::{BarPose, FingertipShape, Scene};
 pub use sensors::JointSensors;
-pub use simulation::{HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary};
+pub use simulation::{
+    CommandedLoad, HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary,
+};
 pub use tendon_config::TendonConfig;
 pub use tendon_drive::Tendons;
 pub use tendon_motor::{FingerMotors, MotorMotion, MotorTendonParams};

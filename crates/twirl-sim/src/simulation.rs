@@ -48,12 +48,26 @@ pub struct SlipLabels {
 }
 
 /// Where a controller is in its gait.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Progress {
     /// Regrasps begun (the current one's index; 0 before the first).
     pub regrasp: u32,
     /// In the slip phase, with its labels.
     pub slip_phase: Option<SlipLabels>,
+    /// In the roll about the next higher finger (Figure 3-3).
+    pub rolling: bool,
+    /// The slip phase's commanded load, when the controller knows it: what
+    /// eq 13's prediction is computed from (else the measured forces).
+    pub commanded_load: Option<CommandedLoad>,
+}
+
+/// The forces a controller commands in the slip phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommandedLoad {
+    /// F1r: the pusher's push toward the fixed finger, N.
+    pub f1r_n: f32,
+    /// F3: the disturbance finger's force on the bar, world, N.
+    pub f3_n: Vector3<f32>,
 }
 
 /// A controller of the hand: joint sensors in, joint torques out.
@@ -82,6 +96,12 @@ pub struct RegraspRecord {
     pub rotation_deg: f64,
     /// Rotation during the slip phase, degrees (0 if it had none).
     pub slip_phase_rotation_deg: f64,
+    /// Rotation during the roll about the next higher finger, degrees (0
+    /// for a gait without one).
+    pub roll_rotation_deg: f64,
+    /// The rest of the regrasp's rotation (lift, landing; for the sweep
+    /// gait, its sweep), degrees.
+    pub other_rotation_deg: f64,
     /// Eq 13's prediction for the slip phase, degrees, or why there is
     /// none.
     pub predicted_slip_rotation_deg: Result<f32, String>,
@@ -116,6 +136,8 @@ pub struct Summary {
     /// Net translation per revolution, m (translation / revolutions, once
     /// the bar has turned at least one).
     pub translation_per_revolution_m: Option<f32>,
+    /// The farthest the bar's centre got from its start, m.
+    pub max_excursion_m: f32,
     /// Simulated time, s.
     pub sim_time_s: f64,
     /// Physics steps taken.
@@ -155,6 +177,8 @@ struct Open {
     start_rotation: f64,
     slip_start_rotation: Option<f64>,
     slip_rotation: f64,
+    roll_rotation: f64,
+    last_rotation: f64,
     prediction: Result<f32, String>,
     labels: Option<SlipLabels>,
     slide_m: [f32; 3],
@@ -171,6 +195,8 @@ impl Open {
             start_rotation,
             slip_start_rotation: None,
             slip_rotation: 0.0,
+            roll_rotation: 0.0,
+            last_rotation: start_rotation,
             prediction: Err("no slip phase".into()),
             labels: None,
             slide_m: [0.0; 3],
@@ -190,6 +216,7 @@ pub struct Simulation<C> {
     records: Vec<RegraspRecord>,
     failure: Option<Failure>,
     wall_time_s: f64,
+    max_excursion_m: f32,
 }
 
 impl<C: HandController> Simulation<C> {
@@ -221,6 +248,7 @@ impl<C: HandController> Simulation<C> {
             records: Vec::new(),
             failure: None,
             wall_time_s: 0.0,
+            max_excursion_m: 0.0,
         })
     }
 
@@ -264,6 +292,8 @@ impl<C: HandController> Simulation<C> {
         self.step_timed();
         // Every path counts, the one that ends in a failure included.
         self.wall_time_s += started.elapsed().as_secs_f64();
+        let moved = (self.scene.bar_pose().position - self.tracker.start()).norm();
+        self.max_excursion_m = self.max_excursion_m.max(moved);
     }
 
     fn step_timed(&mut self) {
@@ -288,6 +318,10 @@ impl<C: HandController> Simulation<C> {
         self.failure = self
             .monitor
             .check(self.scene.time_s(), &pose, &contacts, &self.tracker);
+        if self.failure.is_none() && self.monitor.limits.finger_collision_n > 0.0 {
+            let pairs = [(0, 1), (0, 2), (1, 2)].map(|(a, b)| self.scene.finger_pair_force(a, b));
+            self.failure = self.monitor.check_fingers(self.scene.time_s(), pairs);
+        }
     }
 
     fn fail_diverged(&mut self, time_s: f64, detail: String) {
@@ -308,18 +342,23 @@ impl<C: HandController> Simulation<C> {
             }
             self.open = Open::new(progress.regrasp, time, rotation);
         }
+        if progress.rolling {
+            self.open.roll_rotation += rotation - self.open.last_rotation;
+        }
+        self.open.last_rotation = rotation;
+        let load = progress.commanded_load;
         match (progress.slip_phase, self.open.slip_start_rotation) {
             (Some(labels), None) => {
                 self.open.slip_start_rotation = Some(rotation);
                 self.open.labels = Some(labels);
-                self.open.prediction = self.predict(labels, contacts);
+                self.open.prediction = self.predict(labels, contacts, load);
                 self.open.awaiting_contact = !all_touch(labels, contacts);
             }
             (Some(labels), Some(start)) => {
                 // A finger landing in the phase touches a little after its
                 // start: eq 13 needs all three.
                 if self.open.awaiting_contact && all_touch(labels, contacts) {
-                    self.open.prediction = self.predict(labels, contacts);
+                    self.open.prediction = self.predict(labels, contacts, load);
                     self.open.awaiting_contact = false;
                 }
                 self.open.slip_rotation = rotation - start;
@@ -347,6 +386,9 @@ impl<C: HandController> Simulation<C> {
             end_s: time,
             rotation_deg: (rotation - o.start_rotation).to_degrees(),
             slip_phase_rotation_deg: o.slip_rotation.to_degrees(),
+            roll_rotation_deg: o.roll_rotation.to_degrees(),
+            other_rotation_deg: (rotation - o.start_rotation - o.slip_rotation - o.roll_rotation)
+                .to_degrees(),
             predicted_slip_rotation_deg: o.prediction.clone(),
             labels: o.labels,
             slide_m: o.slide_m,
@@ -374,8 +416,15 @@ impl<C: HandController> Simulation<C> {
         (face, along)
     }
 
-    /// Eq 13 for the grasp as measured now, in the bar's frame.
-    fn predict(&self, labels: SlipLabels, contacts: &[FingerContact; 3]) -> Result<f32, String> {
+    /// Eq 13 for the grasp as it stands now, in the bar's frame: the
+    /// contacts measured, the load commanded when the controller says
+    /// (else measured).
+    fn predict(
+        &self,
+        labels: SlipLabels,
+        contacts: &[FingerContact; 3],
+        commanded: Option<CommandedLoad>,
+    ) -> Result<f32, String> {
         let pose = self.scene.bar_pose();
         let inverse = pose.rotation.inverse();
         let to_bar = |p: &Vector3<f32>| {
@@ -414,11 +463,22 @@ impl<C: HandController> Simulation<C> {
         let line = (p2 - p1)
             .try_normalize(1e-9)
             .ok_or("pusher and fixed finger coincide")?;
-        let f1 = inverse * contacts[labels.pusher].force;
-        let f3 = inverse * contacts[labels.disturbance].force;
-        let load = GraspLoad {
-            f1r: Vector2::new(f1.x, f1.y).dot(&line),
-            f3: Vector2::new(f3.x, f3.y),
+        let load = match commanded {
+            Some(c) => {
+                let f3 = inverse * c.f3_n;
+                GraspLoad {
+                    f1r: c.f1r_n,
+                    f3: Vector2::new(f3.x, f3.y),
+                }
+            }
+            None => {
+                let f1 = inverse * contacts[labels.pusher].force;
+                let f3 = inverse * contacts[labels.disturbance].force;
+                GraspLoad {
+                    f1r: Vector2::new(f1.x, f1.y).dot(&line),
+                    f3: Vector2::new(f3.x, f3.y),
+                }
+            }
         };
         predict_slip_rotation(&grasp, &load)
             .map(|r| r.beta.to_degrees())
@@ -448,6 +508,7 @@ impl<C: HandController> Simulation<C> {
             translation_m,
             translation_per_revolution_m: (revolutions >= 1.0)
                 .then(|| translation_m / revolutions as f32),
+            max_excursion_m: self.max_excursion_m,
             sim_time_s: self.scene.time_s(),
             steps: self.scene.steps(),
             wall_time_s: self.wall_time_s,

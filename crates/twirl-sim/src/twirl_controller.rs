@@ -16,7 +16,7 @@
 //! face. The start posture's offset from this rule is kept until the
 //! finger's first Travel, when it is off the bar, and fades out there.
 //! Holding the link radial needed over 230 degrees of wrist travel
-//! (FACTS.md); a small follow also leaves the locked fingertips to roll on
+//! (measured here); a small follow also leaves the locked fingertips to roll on
 //! their faces as the bar turns, which is the contact creep the gait's
 //! landing offset matches. The Stanford/JPL layout needs no hold (its
 //! Jacobian is square).
@@ -24,7 +24,9 @@
 use nalgebra::Vector3;
 use twirl_core::angle::wrap_angle;
 use twirl_servo::force_servo::{DistalHold, ForceServo, HandInput, HandOutput, ServoConfig};
-use twirl_servo::gait::{Gait, GaitConfig, GaitStatus, Phase, Senses, StaticsLabels};
+use twirl_servo::gait::{
+    Gait, GaitConfig, GaitStatus, PaperConfig, PaperGait, Phase, Senses, StaticsLabels,
+};
 
 use crate::config::{HandLayoutKind, SimConfig};
 use crate::hand_setup::HandSetup;
@@ -81,6 +83,8 @@ pub struct TwirlController {
     pub(crate) last_output: Option<HandOutput>,
     /// 3D layout: each distal link's direction along the bar.
     line_contacts: Option<[Vector3<f32>; 3]>,
+    /// The paper's gait, when it drives the hand instead of the sweep.
+    paper: Option<PaperGait>,
 }
 
 fn polar(v: &Vector3<f32>) -> f32 {
@@ -155,7 +159,51 @@ impl TwirlController {
             last_output: None,
             line_contacts: (layout == HandLayoutKind::StanfordJpl)
                 .then(|| pose.kinematics.map(|k| k.distal_direction)),
+            paper: None,
         })
+    }
+
+    /// The controller driving the hand with the paper's gait.
+    pub fn paper(
+        scene: &Scene,
+        config: &SimConfig,
+        paper: PaperConfig,
+        period_s: f32,
+    ) -> Result<Self, String> {
+        let mut c = Self::for_scene(scene, config, GaitConfig::default(), period_s)?;
+        let input = HandInput::new(scene.setup().initial_joint_angles, [[0.0; 3]; 3]);
+        let pose = c.servo.sense(&input).map_err(|e| format!("{e:?}"))?;
+        let gait =
+            PaperGait::new(paper, &Senses::from_pose(&pose)).map_err(|e| format!("{e:?}"))?;
+        c.status = gait.gait_status();
+        c.paper = Some(gait);
+        Ok(c)
+    }
+
+    /// The controller for the gait `gait` chooses: the paper gait (its
+    /// configuration from [`crate::gait_choice::paper_config`]) or the
+    /// sweep with its defaults.
+    pub fn for_gait(
+        scene: &Scene,
+        config: &SimConfig,
+        gait: &crate::gait_choice::GaitSettings,
+        period_s: f32,
+    ) -> Result<Self, String> {
+        match gait.kind {
+            crate::gait_choice::GaitKind::Sweep => {
+                Self::for_scene(scene, config, GaitConfig::default(), period_s)
+            }
+            crate::gait_choice::GaitKind::Paper => {
+                let paper = crate::gait_choice::paper_config(scene, config, &gait.paper)
+                    .map_err(|e| e.to_string())?;
+                Self::paper(scene, config, paper, period_s)
+            }
+        }
+    }
+
+    /// The paper gait, when it drives the hand.
+    pub fn paper_gait(&self) -> Option<&PaperGait> {
+        self.paper.as_ref()
     }
 
     /// The gait's status after the last tick.
@@ -173,6 +221,26 @@ impl HandController for TwirlController {
         let input = HandInput::new(sensors.angles, sensors.velocities);
         let pose = self.servo.sense(&input).map_err(|e| format!("{e:?}"))?;
         let senses = Senses::from_pose(&pose);
+        if let Some(paper) = &mut self.paper {
+            let mut setpoints = paper
+                .update(self.period_s, &senses)
+                .map_err(|e| format!("{e:?}"))?;
+            if self.wrist.is_none() {
+                for s in &mut setpoints {
+                    s.distal = None;
+                }
+            }
+            if let Some(along_bar) = &self.line_contacts {
+                hold_line_contacts(&mut setpoints, along_bar, LineContactGains::default());
+            }
+            let out = self
+                .servo
+                .forces(&pose, None, &setpoints)
+                .map_err(|e| format!("{e:?}"))?;
+            self.last_output = Some(out);
+            self.status = paper.gait_status();
+            return Ok(out.torques().map(Into::into));
+        }
         let mut setpoints = self
             .gait
             .update(self.period_s, &senses)
@@ -210,6 +278,22 @@ impl HandController for TwirlController {
     }
 
     fn progress(&self) -> Progress {
+        if let Some(paper) = &self.paper {
+            return Progress {
+                regrasp: paper.regrasp() + 1,
+                slip_phase: paper
+                    .slip_labels()
+                    .map(|(pusher, fixed, disturbance)| SlipLabels {
+                        pusher,
+                        fixed,
+                        disturbance,
+                    }),
+                rolling: paper.phase() == Phase::Roll,
+                commanded_load: paper
+                    .slip_load()
+                    .map(|(f1r_n, f3_n)| crate::simulation::CommandedLoad { f1r_n, f3_n }),
+            };
+        }
         let slip_phase = match self.status.statics {
             StaticsLabels::ThreeFinger {
                 pusher,
@@ -225,6 +309,7 @@ impl HandController for TwirlController {
         Progress {
             regrasp: self.status.regrasp + 1,
             slip_phase,
+            ..Progress::default()
         }
     }
 }

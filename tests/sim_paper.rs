@@ -1,0 +1,115 @@
+//! The paper's twirl in the simulator: Figure 3-3's operations, the bar
+//! turned by the roll about the next higher finger and by the pusher's
+//! slip, with the hand started in the gait's pattern (as `twirl sim` does).
+
+use twirl_sim::{
+    FailureLimits, GaitSettings, Mode, RegraspRecord, Scene, SimConfig, Simulation, Summary,
+    TwirlController, WRONG_FACE_DEG, paper_contacts, paper_leans,
+};
+
+/// The scene `twirl sim` builds for the paper gait in `mode`.
+fn paper_scene(mode: Mode) -> SimConfig {
+    let mut config = SimConfig::for_mode(mode);
+    let settings = GaitSettings::default();
+    let section = config.validate_fields().unwrap();
+    config.hand.contacts =
+        Some(paper_contacts(&section, config.hand.fingertip_radius_m, &settings.paper).unwrap());
+    config.hand.distal_lean_deg = Some(paper_leans(&settings.paper));
+    config
+}
+
+fn twirl(config: &SimConfig, seconds: f64, regrasps: usize) -> Summary {
+    let scene = Scene::new(config).unwrap();
+    let controller =
+        TwirlController::for_gait(&scene, config, &GaitSettings::default(), 1e-3).unwrap();
+    let limits = FailureLimits {
+        jam_time_s: 3.0,
+        wrong_face_deg: WRONG_FACE_DEG,
+        ..FailureLimits::default()
+    };
+    let mut sim = Simulation::new(config, controller, limits).unwrap();
+    sim.run(seconds, regrasps)
+}
+
+/// The pusher of regrasp `index` (1 for the first): the roles start at
+/// H = 2, P = 1, Q = 0 and pass on (H takes Q's, P H's, Q P's).
+fn pusher_of(index: u32) -> usize {
+    [2, 0, 1][(index as usize - 1) % 3]
+}
+
+/// What every completed paper regrasp shows: about 60 degrees, most of it
+/// from the roll; a slip phase with section 2's labels, the pusher being
+/// the finger brought around; the Figure 2-3 turn small and forward.
+fn assert_paper_regrasp(r: &RegraspRecord) {
+    assert!((45.0..75.0).contains(&r.rotation_deg), "{r:?}");
+    assert!((40.0..66.0).contains(&r.roll_rotation_deg), "{r:?}");
+    let labels = r.labels.expect("every paper regrasp has a slip phase");
+    let pusher = pusher_of(r.index);
+    assert_eq!(labels.pusher, pusher, "{r:?}");
+    // The fixed finger is the pivot the pusher came down behind.
+    assert_eq!(labels.fixed, [1, 2, 0][(r.index as usize - 1) % 3], "{r:?}");
+    assert!((-4.0..12.0).contains(&r.slip_phase_rotation_deg), "{r:?}");
+    // The rest (lift, landing) is a few degrees either way.
+    assert!(r.other_rotation_deg.abs() < 6.0, "{r:?}");
+}
+
+#[test]
+fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
+    let config = paper_scene(Mode::Planar);
+    let s = twirl(&config, 12.0, 6);
+    assert!(s.regrasps.len() >= 4, "{:?}", s.failure);
+    for r in &s.regrasps {
+        assert_paper_regrasp(r);
+    }
+    let roll: f64 = s.regrasps.iter().map(|r| r.roll_rotation_deg).sum();
+    let slip: f64 = s.regrasps.iter().map(|r| r.slip_phase_rotation_deg).sum();
+    let total: f64 = s.regrasps.iter().map(|r| r.rotation_deg).sum();
+    // What moves the bar: the roll, then the slip (README's measured split).
+    assert!(
+        roll > 0.8 * total && slip > 0.0,
+        "roll {roll} slip {slip} of {total}"
+    );
+    // The pusher is the finger that slides most in most slips.
+    let pusher_slid = s
+        .regrasps
+        .iter()
+        .filter(|r| r.slipped_finger == Some(pusher_of(r.index)))
+        .count();
+    assert!(2 * pusher_slid >= s.regrasps.len(), "{:?}", s.regrasps);
+    // The bar turns in place: the pivot carries it round the centre estimate.
+    assert!(s.max_excursion_m < 0.015, "{}", s.max_excursion_m);
+}
+
+#[test]
+fn eq_13_is_predicted_from_the_commanded_load_at_the_landing() {
+    // The prediction uses the contacts at the landing and the forces the
+    // gait commands for the slip (F1r toward the fixed finger, F3), so it
+    // exists whenever the commanded pusher would slip; measured and
+    // predicted turns are both a few degrees.
+    let config = paper_scene(Mode::Planar);
+    let s = twirl(&config, 6.0, 3);
+    let predicted: Vec<f32> = s
+        .regrasps
+        .iter()
+        .filter_map(|r| r.predicted_slip_rotation_deg.as_ref().ok().copied())
+        .collect();
+    assert!(!predicted.is_empty(), "{:?}", s.regrasps);
+    for p in predicted {
+        assert!((0.0..15.0).contains(&p), "{p}");
+    }
+    for r in &s.regrasps {
+        if let Err(why) = &r.predicted_slip_rotation_deg {
+            assert!(!why.is_empty());
+        }
+    }
+}
+
+#[test]
+fn three_d_the_paper_gait_twirls_with_the_bar_free() {
+    let config = paper_scene(Mode::ThreeD);
+    let s = twirl(&config, 8.0, 4);
+    assert!(s.regrasps.len() >= 3, "{:?}", s.failure);
+    for r in &s.regrasps {
+        assert_paper_regrasp(r);
+    }
+}
