@@ -76,11 +76,12 @@ fn json_summary_has_the_issue_keys_with_their_types() {
     assert!(info.status.success(), "{info:?}");
     let text = String::from_utf8(info.stdout).unwrap();
     assert!(text.contains("messages on 8 channels"), "{text}");
+    let value = s["rotation_deg"].to_string();
     assert!(
-        text.contains(&format!(
-            "rotation_deg                   {}",
-            s["rotation_deg"]
-        )),
+        text.lines().any(|l| {
+            let words: Vec<&str> = l.split_whitespace().collect();
+            words == ["rotation_deg", value.as_str()]
+        }),
         "{text}"
     );
 }
@@ -199,7 +200,14 @@ fn bad_flags_and_files_are_one_line_exit_2_and_write_nothing() {
     // Flags that pass alone but give a hand that cannot be built: the error says so.
     check(
         sim(&["--finger-radius", "0.02"]),
-        &["the defaults with --finger-radius: sim.hand.finger_spacing_m = 0.0105"],
+        &[
+            "the defaults with --finger-radius: sim.hand.fingertip_radius_m = 0.02",
+            "paper gait",
+        ],
+    );
+    check(
+        sim(&["--finger-radius", "0.02", "--gait", "sweep"]),
+        &["the defaults with --gait, --finger-radius: sim.hand.finger_spacing_m = 0.0105"],
     );
 
     let bad_field = dir.join("bad-field.toml");

@@ -45,6 +45,25 @@ pub enum LayoutArg {
     StanfordJpl,
 }
 
+/// `--gait`: which gait drives the hand.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GaitArg {
+    /// Figure 3-3's operations: the bar turned by the roll about the next higher finger and
+    /// the pusher's slip (planar layout).
+    Paper,
+    /// All three fingers turn the bar about a fixed point, sticking: not the paper's strategy.
+    Sweep,
+}
+
+impl From<GaitArg> for twirl_sim::GaitKind {
+    fn from(g: GaitArg) -> Self {
+        match g {
+            GaitArg::Paper => twirl_sim::GaitKind::Paper,
+            GaitArg::Sweep => twirl_sim::GaitKind::Sweep,
+        }
+    }
+}
+
 /// `--planar-engine`: which rapier runs planar mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PlanarEngineArg {
@@ -130,6 +149,12 @@ pub struct SimArgs {
     /// its contacts walk off the face) [default: planar]
     #[arg(long, value_enum)]
     pub layout: Option<LayoutArg>,
+    /// paper: Figure 3-3's operations, the bar turned by the roll about the next higher
+    /// finger and the pusher's slip (planar layout only). sweep: all three fingers turn the
+    /// bar about a fixed point with every contact sticking, not the paper's strategy
+    /// [default: paper; sweep for --layout stanford-jpl]
+    #[arg(long, value_enum)]
+    pub gait: Option<GaitArg>,
     /// Which rapier runs planar mode: rapier3d (the bar locked to the plane in a 3D scene,
     /// where every planar claim was measured) or rapier2d (about twice as fast; gravity in
     /// the plane only). 3d mode always runs rapier3d [default: rapier3d]
@@ -228,6 +253,12 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
         config.sim.hand.layout = defaults.hand.layout;
         config.sim.hand.finger_spacing_m = defaults.hand.finger_spacing_m;
     }
+    if let Some(gait) = args.gait {
+        config.gait.kind = gait.into();
+    } else if args.layout == Some(LayoutArg::StanfordJpl) {
+        // The paper gait steers the planar fingers' spare joint; this finger has none.
+        config.gait.kind = twirl_sim::GaitKind::Sweep;
+    }
     if let Some(engine) = args.planar_engine {
         config.sim.physics.planar_engine = engine.into();
     }
@@ -325,6 +356,7 @@ fn source(args: &SimArgs) -> String {
     let flags: Vec<&str> = [
         ("--mode", args.mode.is_some()),
         ("--layout", args.layout.is_some()),
+        ("--gait", args.gait.is_some()),
         ("--planar-engine", args.planar_engine.is_some()),
         ("--shape", args.shape.is_some()),
         ("--mu", !args.mu.is_empty()),

@@ -17,7 +17,7 @@
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
-use twirl_sim::{FailureLimits, SimConfig, WRONG_FACE_DEG};
+use twirl_sim::{FailureLimits, GaitSettings, SimConfig, WRONG_FACE_DEG};
 
 /// How a run is driven and recorded.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -38,7 +38,7 @@ impl Default for RunSettings {
         Self {
             // The simulator's planar target: two revolutions of a hexagon.
             regrasps: 12,
-            // About 1.3 s a regrasp (FACTS.md, third spike): twice that, as a cap.
+            // About 1.5 s a regrasp (README, "What moves the bar"): twice 12 of them, as a cap.
             duration_s: 30.0,
             servo_rate_hz: 1000.0,
             // Smooth in Foxglove and in the SVG; a 30 s run stays a few megabytes.
@@ -55,6 +55,8 @@ pub struct RunConfig {
     pub run: RunSettings,
     /// What ends a run as a failure.
     pub failure: FailureLimits,
+    /// Which gait drives the hand, and its settings.
+    pub gait: GaitSettings,
     /// The scene: bar, hand, physics.
     pub sim: SimConfig,
 }
@@ -70,8 +72,12 @@ impl Default for RunConfig {
                 // Likewise the wrong-face collision: the bar met by a landing finger on the
                 // next face is the paper's "translation ... collides with the finger".
                 wrong_face_deg: WRONG_FACE_DEG,
+                // And two fingers pressing on each other: a travelling finger striking the
+                // pair it goes round is a failure of the gait, not something to push through.
+                finger_collision_n: 0.05,
                 ..FailureLimits::default()
             },
+            gait: GaitSettings::default(),
             sim: SimConfig::default(),
         }
     }
@@ -132,6 +138,48 @@ impl RunConfig {
                  = {:.3} Hz",
                 r.servo_rate_hz,
                 1.0 / dt
+            ));
+        }
+        let p = &self.gait.paper;
+        for (field, value, low, high) in [
+            ("gait.paper.push_force_n", p.push_force_n, 0.0, f32::MAX),
+            (
+                "gait.paper.disturbance_radial_n",
+                p.disturbance_radial_n,
+                0.0,
+                f32::MAX,
+            ),
+            ("gait.paper.roll_time_s", p.roll_time_s, 0.0, f32::MAX),
+            ("gait.paper.nominal_mu", p.nominal_mu, 0.0, f32::MAX),
+            (
+                "gait.paper.landing_offset_m",
+                p.landing_offset_m,
+                0.0,
+                f32::MAX,
+            ),
+        ] {
+            if !(value.is_finite() && value > low && value < high) {
+                return Err(format!("{field} = {value}: must be finite and > 0"));
+            }
+        }
+        if !(p.disturbance_tangential_n.is_finite() && p.disturbance_tangential_n >= 0.0) {
+            return Err(format!(
+                "gait.paper.disturbance_tangential_n = {}: must be finite and >= 0",
+                p.disturbance_tangential_n
+            ));
+        }
+        if !(p.expected_slip_deg.is_finite() && (0.0..45.0).contains(&p.expected_slip_deg)) {
+            return Err(format!(
+                "gait.paper.expected_slip_deg = {}: must be at least 0 and under 45 (the roll \
+                 makes up the rest of 60 degrees)",
+                p.expected_slip_deg
+            ));
+        }
+        if !(p.landing_tilt_deg.is_finite() && (0.0..85.0).contains(&p.landing_tilt_deg)) {
+            return Err(format!(
+                "gait.paper.landing_tilt_deg = {}: must be at least 0 and under 85 (beyond, the \
+                 distal link lies on the face)",
+                p.landing_tilt_deg
             ));
         }
         self.sim
@@ -204,6 +252,14 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "failure.wrong_face_grace_s",
         "collision: how long a fingertip may push on a wrong face, s.",
+    ),
+    (
+        "failure.finger_collision_n",
+        "finger_collision: force between two fingers (any link or fingertip), N (0: never).",
+    ),
+    (
+        "failure.finger_collision_grace_s",
+        "finger_collision: how long two fingers may press on each other past it, s.",
     ),
     (
         "failure.jam_time_s",
@@ -365,6 +421,57 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "sim.physics.ccd_substeps",
         "Continuous collision detection substeps (0: CCD off).",
+    ),
+    (
+        "gait",
+        "Which gait drives the hand, and the paper gait's settings.",
+    ),
+    (
+        "gait.kind",
+        "\"paper\": Figure 3-3's operations, the bar turned by the roll about the next higher \
+         finger and the pusher's slip (planar layout). \"sweep\": all three fingers turn the bar \
+         about a fixed point, sticking (not the paper's strategy; any layout).",
+    ),
+    (
+        "gait.paper",
+        "The paper gait's settings; its geometry follows from the bar and the fingertips.",
+    ),
+    (
+        "gait.paper.push_force_n",
+        "F1r: the pusher's force toward the fixed finger in the slip, N.",
+    ),
+    (
+        "gait.paper.disturbance_radial_n",
+        "F3r: the disturbance finger's force toward the fixed finger in the slip, N.",
+    ),
+    (
+        "gait.paper.disturbance_tangential_n",
+        "F3theta: the disturbance finger's force about the fixed finger, twirl sense, N.",
+    ),
+    (
+        "gait.paper.expected_slip_deg",
+        "The Figure 2-3 turn expected of each slip, degrees: the roll is 60 less this.",
+    ),
+    (
+        "gait.paper.landing_offset_m",
+        "Where the pusher lands: this far behind the pivot's foot on the landing face, m.",
+    ),
+    (
+        "gait.paper.landing_tilt_deg",
+        "The landing finger's distal lean from the face normal, toward behind, degrees.",
+    ),
+    (
+        "gait.paper.roll_time_s",
+        "The roll's duration (the travelling finger goes round meanwhile), s.",
+    ),
+    (
+        "gait.paper.nominal_mu",
+        "The friction coefficient the controller assumes (never the simulator's).",
+    ),
+    (
+        "sim.hand.distal_lean_deg",
+        "Each distal link's initial lean from its contact normal, counter-clockwise, degrees \
+         (planar layout; unset: the paper gait's pattern, or none for the sweep).",
     ),
     (
         "sim.physics.contact_recycling",

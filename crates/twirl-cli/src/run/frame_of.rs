@@ -35,6 +35,8 @@ pub fn phase_name(phase: Phase) -> (u32, &'static str) {
         Phase::Travel => (1, "travel"),
         Phase::Land => (2, "land"),
         Phase::Sweep => (3, "sweep"),
+        Phase::Roll => (4, "roll"),
+        Phase::Slip => (5, "slip"),
     }
 }
 

@@ -20,9 +20,11 @@ pub mod timed;
 
 use std::fmt;
 
-use twirl_servo::gait::GaitConfig;
 use twirl_servo::scheduler::SchedulerConfig;
-use twirl_sim::{Scene, Simulation, TwirlController};
+use twirl_sim::{
+    GaitKind, HandLayoutKind, Scene, SimConfig, Simulation, TwirlController, paper_contacts,
+    paper_leans,
+};
 
 use self::config::RunConfig;
 use self::frame_of::TwirlSimulation;
@@ -70,6 +72,27 @@ pub enum Stop {
     Failure,
 }
 
+/// The scene `config` runs: its `[sim]` table with what the paper gait starts
+/// from where the table leaves it open (the pattern's first contacts and
+/// distal leans, planar layout only).
+pub fn scene_config(config: &RunConfig) -> Result<SimConfig, twirl_sim::ConfigError> {
+    let mut sim = config.sim.clone();
+    if config.gait.kind == GaitKind::Paper && sim.hand.layout == HandLayoutKind::Planar {
+        let section = sim.validate_fields()?;
+        if sim.hand.contacts.is_none() {
+            sim.hand.contacts = Some(paper_contacts(
+                &section,
+                sim.hand.fingertip_radius_m,
+                &config.gait.paper,
+            )?);
+        }
+        if sim.hand.distal_lean_deg.is_none() {
+            sim.hand.distal_lean_deg = Some(paper_leans(&config.gait.paper));
+        }
+    }
+    Ok(sim)
+}
+
 /// A run of the twirl in the simulator.
 pub struct Run {
     sim: TwirlSimulation,
@@ -82,15 +105,21 @@ impl Run {
     pub fn new(config: &RunConfig) -> Result<Self, RunError> {
         config.validate().map_err(RunError::Config)?;
         let sim_error = |e: twirl_sim::ConfigError| RunError::Config(format!("sim.{e}"));
-        let scene = Scene::new(&config.sim).map_err(sim_error)?;
-        let controller = TwirlController::for_scene(
+        let sim_config = scene_config(config).map_err(sim_error)?;
+        let scene = Scene::new(&sim_config).map_err(sim_error)?;
+        let controller = TwirlController::for_gait(
             &scene,
-            &config.sim,
-            GaitConfig::default(),
+            &sim_config,
+            &config.gait,
             (1.0 / config.run.servo_rate_hz) as f32,
         )
-        .map_err(|e| RunError::Config(format!("the gait cannot start on this hand: {e}")))?;
-        let sim = Simulation::new(&config.sim, Timed::new(controller), config.failure)
+        .map_err(|e| {
+            RunError::Config(format!(
+                "the {} gait cannot start on this hand: {e}",
+                config.gait.kind
+            ))
+        })?;
+        let sim = Simulation::new(&sim_config, Timed::new(controller), config.failure)
             .map_err(sim_error)?;
         Ok(Self {
             sim,

@@ -21,6 +21,14 @@ pub struct RegraspSummary {
     pub no_prediction_because: Option<String>,
     /// The finger that slid most in the slip phase (0 is the thumb), if any slid.
     pub slipped_finger: Option<usize>,
+    /// Rotation during the roll about the next higher finger, degrees (0 for the sweep).
+    pub roll_deg: f64,
+    /// The rest of the rotation (lift, landing; the sweep gait's sweep), degrees.
+    pub other_deg: f64,
+    /// The pusher of the slip phase (section 2's finger 1), if it had one.
+    pub pusher: Option<usize>,
+    /// How far each fingertip slid on the bar in the slip phase, mm.
+    pub slide_mm: [f64; 3],
     /// Start and end, simulated s.
     pub start_s: f64,
     /// End, simulated s.
@@ -46,7 +54,8 @@ pub struct RunSummary {
     pub measured_slip_deg: Vec<f64>,
     /// Net translation of the bar's centre from its start, mm.
     pub net_slip_mm: f64,
-    /// `null`, or how the run failed: dropped, yaw, collision, jammed or diverged.
+    /// `null`, or how the run failed: dropped, yaw, collision, finger_collision, jammed or
+    /// diverged.
     pub failure: Option<String>,
     /// What was seen at the failure.
     pub failure_detail: Option<String>,
@@ -62,6 +71,11 @@ pub struct RunSummary {
     pub real_time_factor: f64,
     /// Net translation per revolution, mm (`null` below one revolution).
     pub translation_per_revolution_mm: Option<f64>,
+    /// The farthest the bar's centre got from its start, mm.
+    pub max_excursion_mm: f64,
+    /// The bar's displacement over each whole revolution (six regrasps), mm: from the
+    /// start of the revolution's first regrasp to the end of its sixth.
+    pub displacement_per_revolution_mm: Vec<f64>,
     /// Physics steps taken.
     pub steps: u64,
     /// Whether Ctrl-C stopped the run.
@@ -88,6 +102,10 @@ impl RunSummary {
                     .map(|&d| f64::from(d)),
                 no_prediction_because: r.predicted_slip_rotation_deg.clone().err(),
                 slipped_finger: r.slipped_finger,
+                roll_deg: r.roll_rotation_deg,
+                other_deg: r.other_rotation_deg,
+                pusher: r.labels.map(|l| l.pusher),
+                slide_mm: r.slide_m.map(|m| f64::from(m) * 1e3),
                 start_s: r.start_s,
                 end_s: r.end_s,
             })
@@ -114,11 +132,27 @@ impl RunSummary {
             translation_per_revolution_mm: s
                 .translation_per_revolution_m
                 .map(|m| f64::from(m) * 1e3),
+            max_excursion_mm: f64::from(s.max_excursion_m) * 1e3,
+            displacement_per_revolution_mm: per_revolution(s),
             steps: s.steps,
             interrupted,
             regrasps,
         }
     }
+}
+
+/// Six regrasps a revolution: the bar's displacement over each whole one, mm.
+fn per_revolution(s: &Summary) -> Vec<f64> {
+    let mut out = Vec::new();
+    let mut from = [0.0f32; 3];
+    for chunk in s.regrasps.chunks_exact(6) {
+        let to = chunk[5].position_m;
+        let d = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2) + (to[2] - from[2]).powi(2))
+            .sqrt();
+        out.push(f64::from(d) * 1e3);
+        from = to;
+    }
+    out
 }
 
 fn finger(f: Option<usize>) -> String {
@@ -129,19 +163,35 @@ fn finger(f: Option<usize>) -> String {
 impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if !self.regrasps.is_empty() {
-            writeln!(f, "regrasp  rotation   slip phase  eq 13      slipped")?;
+            writeln!(
+                f,
+                "regrasp  rotation   roll       slip phase  eq 13      other      slipped"
+            )?;
             for r in &self.regrasps {
                 let predicted = r
                     .predicted_slip_deg
-                    .map_or_else(|| "-".to_owned(), |d| format!("{d:.1} deg"));
+                    .map_or_else(|| "none*".to_owned(), |d| format!("{d:.1} deg"));
                 writeln!(
                     f,
-                    "{:<8} {:<10} {:<11} {:<10} {}",
+                    "{:<8} {:<10} {:<10} {:<11} {:<10} {:<10} {}",
                     r.index,
                     format!("{:.1} deg", r.rotation_deg),
+                    format!("{:.1} deg", r.roll_deg),
                     format!("{:.1} deg", r.measured_slip_deg),
                     predicted,
+                    format!("{:.1} deg", r.other_deg),
                     finger(r.slipped_finger)
+                )?;
+            }
+            if self.regrasps.iter().any(|r| r.predicted_slip_deg.is_none()) {
+                let why = self
+                    .regrasps
+                    .iter()
+                    .find_map(|r| r.no_prediction_because.as_deref())
+                    .unwrap_or("");
+                writeln!(
+                    f,
+                    "* eq 13 gave none (e.g. {why}); the JSON summary says why for each"
                 )?;
             }
         }
@@ -164,7 +214,11 @@ impl fmt::Display for RunSummary {
             "rotation     {:.1} deg ({} half-revolutions)",
             self.rotation_deg, self.half_revolutions
         )?;
-        writeln!(f, "translation  {:.2} mm from the start", self.net_slip_mm)?;
+        writeln!(
+            f,
+            "translation  {:.2} mm from the start, {:.2} mm at most",
+            self.net_slip_mm, self.max_excursion_mm
+        )?;
         write!(
             f,
             "time         {:.2} s simulated in {:.2} s ({:.1}x real time, {:.0} steps/s)",
