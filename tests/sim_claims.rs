@@ -222,7 +222,7 @@ fn a_contact_rolled_round_the_stanford_jpl_fingertip_keeps_its_force_direction()
 
 /// The paper's reading of the Land phase (`FixedFinger::P`: H pushes
 /// toward P, which holds; Q a pure force about P) against the default
-/// (`FixedFinger::Q`, the third spike's), three regrasps each.
+/// (`FixedFinger::Q`, the sweep gait's default), three regrasps each.
 ///
 /// The paper: "the finger that slips is the one whose force is directed to
 /// the fixed finger". With P fixed that is H, the pusher. Measured, in

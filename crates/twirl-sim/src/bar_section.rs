@@ -42,7 +42,7 @@ pub enum BarShape {
 impl Default for BarShape {
     /// The 4 cm hexagon: with 5 mm fingertips a 60-degree roll moves the
     /// contact r_f pi/3 = 5.2 mm, well inside the 11.5 mm half face
-    /// (FACTS.md: the 2.5 cm bar ran off its faces).
+    /// (a 2.5 cm bar, tried, ran the contacts off its faces).
     fn default() -> Self {
         Self::Hexagon {
             across_flats_m: 0.04,

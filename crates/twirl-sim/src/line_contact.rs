@@ -26,7 +26,8 @@ pub struct LineContactGains {
     /// by well under a degree before the face takes over.
     pub stiffness_nm_per_rad: f32,
     /// N m s/rad: 5e-4 (explicit damping on the light distal link is
-    /// stable below about 2e-3 with the default armature: FACTS.md).
+    /// stable below about 2e-3 with the default armature, measured in this
+    /// simulator).
     pub damping_nms_per_rad: f32,
 }
 

@@ -11,7 +11,7 @@
 //!   The measurements behind the default are in the crate docs' "Planar
 //!   mode".
 //! - Each finger is a fixed base and three links on revolute multibody
-//!   joints: FACTS.md measured under 0.1 mm of drift for multibody fingers
+//!   joints: measured here, under 0.1 mm of drift for multibody fingers
 //!   where impulse-joint fingers let the bar drift and spin. A link's frame
 //!   is twirl-core's link frame (origin at its joint, rotation R_i of
 //!   [`FingerGeometry`](twirl_core::finger::FingerGeometry)), so the tip is
@@ -22,7 +22,7 @@
 //!   damping and armature are set from the configuration (rapier's default
 //!   0.1 N m s/rad would be about 10 N s/m at the fingertip).
 //! - The distal link is rigid with its fingertip, so the tip cannot spin
-//!   like a free roller (FACTS.md: free discs roll the bar out at once).
+//!   like a free roller (free discs, tried here, roll the bar out at once).
 //!   The fingertip collider lies along the bar for line contacts: for the
 //!   planar layout a capsule along the bar's axis at the end of the distal
 //!   link (a disc at that point in rapier2d); for Stanford/JPL the distal
@@ -55,7 +55,7 @@ pub enum FingertipShape {
     Line,
     /// A ball of radius r_f at the nominal contact and nothing else on the
     /// distal link: a point contact, which rapier gives no twisting
-    /// friction (FACTS.md, fourth spike), for showing the paper's yaw
+    /// friction (measured in this simulator), for showing the paper's yaw
     /// failure.
     Point,
 }

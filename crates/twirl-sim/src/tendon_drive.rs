@@ -32,7 +32,7 @@
 //! between pulleys, as the Stanford/JPL finger's own parallel joints 2 and
 //! 3 already have. The choice keeps one code path, the same null vector
 //! `t0` and pretension, and tension levels that fit: the planar gait's
-//! peak joint torque (about 0.18 N m, FACTS.md) needs at most 36 N at
+//! peak joint torque (about 0.18 N m, measured in the planar twirl) needs at most 36 N at
 //! joint 3 (R2 = 5 mm), inside the 60 N maximum.
 
 use nalgebra::{Vector3, Vector4};

@@ -5,7 +5,7 @@
 //! along the bar (the twirl axis), twirling plane x-y. The bar is a hexagon
 //! of 4 cm across flats with a parallel pair of faces at y = +-2 cm.
 //!
-//! Finger order follows the third spike (FACTS.md), whose gait the
+//! Finger order follows the planar hand, whose gait the
 //! simulator starts from: `fingers[0]` is the thumb, alone on the -y face;
 //! `fingers[1]` and `fingers[2]` oppose it on the +y face, at -x and +x.
 //! Two fingers that hold must sit on (nearly) parallel faces (below mu =
@@ -120,8 +120,8 @@ pub(super) fn pinch_contacts(
 pub struct StanfordJplHandLayout {
     /// The fingers' links (the same for all three).
     pub dimensions: StanfordJplDimensions,
-    /// Bar size across flats: 0.04 m, the bar the second and third spikes
-    /// twirled (the 2.5 cm bar left too little face: FACTS.md).
+    /// Bar size across flats: 0.04 m, the bar twirl-sim twirls (a 2.5 cm bar
+    /// left too little face for two fingertips).
     pub bar_across_flats: f32,
     /// Centre distance between fingers 2 and 3 along their face: 0.012 m,
     /// leaving 2 mm between 10 mm fingertips and 5.5 mm from each
@@ -214,17 +214,17 @@ impl StanfordJplHandLayout {
     }
 }
 
-/// The planar stand-in (FACTS.md, third spike): three in-plane fingers in
+/// The planar stand-in: three in-plane fingers in
 /// the twirling plane, bases 0.12 m from the bar centre, each pointing at
 /// the bar at zero angles.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanarHandLayout {
     /// The fingers' links (the same for all three).
     pub dimensions: PlanarDimensions,
-    /// Distance of the bases from the bar centre: 0.12 m, as in the spike.
+    /// Distance of the bases from the bar centre: 0.12 m.
     pub base_radius: f32,
     /// Polar angles of the bases about z, rad: 272, 155 and 33 degrees,
-    /// the spike's, where each fingertip stayed inside its own sector of
+    /// chosen so that each fingertip stayed inside its own sector of
     /// 146-167 degrees while the gait turned the bar.
     pub base_angles: [f32; 3],
     /// Bar size across flats for [`nominal_tip_targets`](Self::nominal_tip_targets): 0.04 m.

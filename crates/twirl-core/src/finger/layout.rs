@@ -8,12 +8,11 @@
 //!   positive joint 3 angle curls toward) is base -z. With joint 1 along
 //!   the finger, a posture with q2 + q3 = 0 lays the distal link parallel
 //!   to joint 1's axis, and turning joint 1 then carries a line contact
-//!   round without tilting it (FACTS.md, fourth spike). Putting joint 1's
+//!   round without tilting it (tried in twirl-sim). Putting joint 1's
 //!   axis across the finger instead would be the same mechanism with q2
 //!   offset by a right angle.
 //! - *Planar*: all three axes along base +z, the pad on base +y. This is
-//!   the stand-in that made the planar sweep round the bar (FACTS.md,
-//!   third spike); it is not the Stanford/JPL finger, whose joints 2 and 3
+//!   the stand-in that twirls the bar in twirl-sim; it is not the Stanford/JPL finger, whose joints 2 and 3
 //!   alone form a two-link chain in their plane.
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -36,7 +35,7 @@ pub struct StanfordJplDimensions {
     pub knuckle_offset: f32,
     /// Joint 2 to joint 3: 0.05. With l_f = 0.05 the tip reaches anywhere
     /// within 0.1 of joint 2 (the annulus 0..0.1), and 50 mm was the
-    /// middle link of the fourth spike's best sweep.
+    /// middle link of the best sweep tried in twirl-sim.
     pub middle_length: f32,
     /// l_f, joint 3 to the nominal contact: 0.05, the paper's value.
     pub contact_length: f32,
@@ -46,7 +45,7 @@ pub struct StanfordJplDimensions {
     /// r_f: 0.005. Two fingertips 10 mm across fit side by side on one
     /// 23.1 mm face of the 4 cm hexagonal bar, and rolling the bar 60
     /// degrees on one moves the contact r_f pi/3 = 5.2 mm, inside the
-    /// 11.5 mm half face (FACTS.md: choose bar and fingertip together).
+    /// 11.5 mm half face (choose bar and fingertip together).
     pub fingertip_radius: f32,
 }
 
@@ -66,12 +65,12 @@ impl Default for StanfordJplDimensions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanarDimensions {
     /// Joint 1 to joint 2, joint 2 to joint 3, joint 3 to the nominal
-    /// contact: 0.06, 0.06, 0.025, the links of the third spike, which
+    /// contact: 0.06, 0.06, 0.025, the planar hand's links, which
     /// swept about 170 degrees round the 4 cm bar without the distal link
     /// entering it. The nominal contact is the end of the distal link,
-    /// where the spike's capsule touched end-on.
+    /// where a capsule fingertip touched end-on.
     pub link_lengths: [f32; 3],
-    /// r_f, the distal capsule's radius: 0.005, as in the spike.
+    /// r_f, the distal capsule's radius: 0.005.
     pub fingertip_radius: f32,
 }
 
@@ -216,18 +215,18 @@ impl FingerGeometry {
 /// - Fingers 2 and 3 come from the +z end: two fingers cannot share the
 ///   axis, so their joint 1 axes sit `base_offsets` (6 mm) off it, each on
 ///   the side of its own sector (polar angles `base_angles`, the third
-///   planar spike's sector centres, 155 and 33 degrees). Each middle link
+///   planar hand's sector centres, 155 and 33 degrees). Each middle link
 ///   then reaches outward from its own side and the two never cross; the
 ///   knuckles stand 10.5 mm apart, clear of each other at a link radius of
 ///   4 mm; the closest two fingers' links come in any order the gait
 ///   keeps is 1.7 mm (two fingertip cylinders sharing a face). The thumb
 ///   works the bar's lower half and the fingers its upper half, so the
 ///   thumb and a finger pass one another staggered along the bar's length.
-/// - Rejected: joint 1 across the bar (the fourth spike: 171-192 degrees
+/// - Rejected: joint 1 across the bar (tried in twirl-sim: 171-192 degrees
 ///   of sweep with 15-17 degrees of tilt, at a constant height), and joint
 ///   1 along the distal link but off the bar's axis at a constant height
 ///   (the tilt grows with the tip's distance change from joint 1's axis;
-///   7.7 degrees over 315 degrees in the spike), because any tilt of a
+///   7.7 degrees over 315 degrees when tried), because any tilt of a
 ///   50-70 mm cylinder into the face lifts one end and leaves a point
 ///   contact: 1 degree lifts the far end 1 mm, three times the contacts'
 ///   0.3 mm sink.

@@ -19,8 +19,8 @@ pub struct ObjectEstimate {
 ///
 /// Reserved for later: the servo assumes the paper's fixed contact
 /// (r_f = 0, constant l_f) and the default gait ignores this. It is here so
-/// that tactile sensing can correct the landing of a finger (where FACTS.md
-/// finds the open-loop gait's weak point) without changing any signature.
+/// that tactile sensing can correct the landing of a finger (the open-loop
+/// gait's weak point) without changing any signature.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLocation {
     /// l_f, m.

@@ -88,7 +88,7 @@ impl HandOutput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ServoConfig {
     /// Largest fingertip force commanded, N: F_s is scaled down to it (the
-    /// third spike capped at 5 N; keeps a finger far from its set point
+    /// planar hand is capped at 5 N; keeps a finger far from its set point
     /// from slamming).
     pub max_force_n: f32,
 }

@@ -33,8 +33,8 @@ pub enum DampingReference {
 
 /// A distal-link orientation hold, for a finger with a spare degree of
 /// freedom: the planar stand-in's three in-plane links place the tip in the
-/// plane with one joint to spare, which nothing else holds (FACTS.md: the
-/// third spike steered it with a wrist moment). A Stanford/JPL finger has
+/// plane with one joint to spare, which nothing else holds (the planar
+/// hand steers it with a wrist moment). A Stanford/JPL finger has
 /// no spare freedom: leave this off there, or it fights the tip servo.
 ///
 /// Moment `M = k (d x d_target) - b w`, `d` the distal direction and `w`

@@ -31,8 +31,8 @@ impl TwirlDirection {
     }
 }
 
-/// The gait's configuration. The defaults are the third planar spike's
-/// (FACTS.md) where it gave a number, else chosen and said so; the
+/// The gait's configuration. The defaults are the values measured to
+/// work in twirl-sim's planar hand where there is one, else chosen and said so; the
 /// simulator tunes them. Distances m, forces N, stiffness N/m, damping
 /// N s/m, times s, angles rad.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,9 +49,9 @@ pub struct GaitConfig {
     /// that leads against a counter-clockwise turn. The paper's numbering
     /// (next lower = P's target) then holds with Q = P - 1 (mod 3).
     pub first_roles: Roles,
-    /// Which finger holds position while H lands. Default Q (the spike).
+    /// Which finger holds position while H lands. Default Q.
     pub fixed_finger: FixedFinger,
-    /// The bar's size across flats: 0.04, the spikes' bar.
+    /// The bar's size across flats: 0.04, twirl-sim's bar.
     pub bar_across_flats_m: f32,
     /// How far the servo's fingertip point sits outside a face it touches
     /// (the fingertip radius): 0.005, the planar stand-in's capsule. Set it
@@ -60,7 +60,7 @@ pub struct GaitConfig {
     /// The nominal turn of one regrasp: 60 degrees, the paper's. The sweep
     /// stops on the nominal world angle this implies.
     pub regrasp_angle_rad: f32,
-    /// P and Q's pinch force toward each other: 1.0 (spike).
+    /// P and Q's pinch force toward each other: 1.0 (measured in twirl-sim).
     pub pinch_force_n: f32,
     /// H's push along the pinch normal while it lands: 0.5, so that the
     /// landing face's two fingers together balance P's pinch (H + Q = P).
@@ -72,29 +72,29 @@ pub struct GaitConfig {
     /// turns the bar forward.
     pub land_disturbance_n: f32,
     /// The normal force of the finger alone on its face during the sweep
-    /// (P): 1.0 (spike).
+    /// (P): 1.0 (measured in twirl-sim).
     pub sweep_lone_force_n: f32,
     /// The normal force of each of the two fingers sharing a face during the
-    /// sweep (H and Q): 0.5 (spike), so the faces balance.
+    /// sweep (H and Q): 0.5, so the faces balance.
     pub sweep_pair_force_n: f32,
     /// Sideways stiffness of the pinch and of the fixed finger's hold: 800
-    /// (spike).
+    /// (measured in twirl-sim).
     pub hold_stiffness_n_per_m: f32,
-    /// Stiffness of a moving finger (H's moves, the sweep): 200 (spike).
+    /// Stiffness of a moving finger (H's moves, the sweep): 200.
     pub move_stiffness_n_per_m: f32,
-    /// Damping of every set point: 2.0 (spike).
+    /// Damping of every set point: 2.0.
     pub damping_ns_per_m: f32,
     /// How long a finger's commanded target and force take to move from
     /// one operation to the next: 0.05 (chosen: a few 1 kHz ticks, one and a
     /// half of the paper's 33 Hz ones).
     pub ramp_time_s: f32,
-    /// Lift duration: 0.1 (the spike took about 0.05; a little more for the
+    /// Lift duration: 0.1 (a lift takes about 0.05; a little more for the
     /// ramp).
     pub lift_time_s: f32,
     /// How far H lifts off its face: 0.006 (chosen: clear of a 5 mm
     /// fingertip's sink and face irregularity).
     pub lift_distance_m: f32,
-    /// Travel duration: 0.5 (chosen; the spike's regrasps took about 1.3 s
+    /// Travel duration: 0.5 (chosen; a regrasp takes about 1.3 s
     /// in all).
     pub travel_time_s: f32,
     /// H's clearance beyond the bar's corners while it travels: 0.006.
@@ -103,8 +103,8 @@ pub struct GaitConfig {
     /// (and, at the end, comes down from it): 0.25 (chosen).
     pub travel_rise_fraction: f32,
     /// An extra roll of the pinch (Q about P, P's aim co-swept) over lift
-    /// and travel, forward: 0.0 (the third spike needed none; the paper's
-    /// workspace roll and the second spike's 40-50 degrees are this).
+    /// and travel, forward: 0.0 (the sweep needs none; the paper's
+    /// workspace roll, tried at 40-50 degrees, is this).
     pub travel_roll_rad: f32,
     /// Where travel ends, outside the landing face: 0.004.
     pub approach_clearance_m: f32,

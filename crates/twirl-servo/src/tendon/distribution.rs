@@ -10,7 +10,7 @@ use super::routing::TendonRouting;
 /// The minimum keeps each tendon taut on its pulleys (a slack tendon loses
 /// its routing); the maximum is what the tendon and its sensor take. The
 /// paper gives neither: 1 N and 60 N are chosen for a finger whose joint
-/// torques peak near 0.2 N m (FACTS.md) on 5-7 mm pulleys.
+/// torques peak near 0.2 N m (measured in twirl-sim) on 5-7 mm pulleys.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TensionLimits {
     /// The minimum tension, in newtons (>= 0).
