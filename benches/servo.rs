@@ -1,6 +1,9 @@
 //! One servo tick of the three-finger spherical force servo (forward
 //! kinematics, Jacobian, origin, spherical error, K_s, damping, J^T), and
 //! the gait's update and the tendon layer's tension distribution around it.
+//!
+//! `plain_f32_reference` times the same tick written plainly
+//! (reference/plain_f32.rs) on the same hand and inputs, in the same run.
 
 use std::hint::black_box;
 
@@ -11,6 +14,38 @@ use twirl::core::spherical::SphericalSetpoint;
 use twirl::servo::force_servo::{FingerSetpoint, ForceServo, HandInput, Origin, ServoConfig};
 use twirl::servo::gait::{Gait, GaitConfig, Senses};
 use twirl::servo::tendon::FingerTendons;
+
+#[path = "reference/plain_f32.rs"]
+mod plain_f32;
+
+/// The hand's fingers as the plain reference's arrays.
+fn plain_fingers(hand: &twirl::core::finger::HandGeometry) -> [plain_f32::Finger; 3] {
+    hand.fingers.map(|f| {
+        let m = f.base_rotation.matrix();
+        plain_f32::Finger {
+            base_position: f.base_position.into(),
+            base_rotation: [0, 1, 2].map(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
+            axes: f.joints.map(|j| j.axis.into()),
+            links: f.joints.map(|j| j.link.into()),
+        }
+    })
+}
+
+/// A servo set point as the plain reference's (world axes, world damping).
+fn plain_setpoint(s: &FingerSetpoint) -> plain_f32::Setpoint {
+    let sp = &s.spherical;
+    plain_f32::Setpoint {
+        origin: match s.origin {
+            Origin::World(p) => plain_f32::Origin::World(p.into()),
+            Origin::Fingertip(j) => plain_f32::Origin::Fingertip(j),
+            Origin::ObjectCentre => unreachable!("the benchmark's set points have no object"),
+        },
+        target: [sp.r_o, sp.theta_o, sp.phi_o],
+        bias: sp.bias.into(),
+        stiffness: sp.stiffness.into(),
+        damping: sp.damping,
+    }
+}
 
 /// The pinch of the gait's travel phase: the thumb and finger 1 push toward
 /// each other's fingertips, finger 2 holds about the bar's centre.
@@ -44,6 +79,32 @@ fn bench(c: &mut Criterion) {
     let setpoints = setpoints();
     c.bench_function("servo_tick_three_fingers", |b| {
         b.iter(|| servo.tick(black_box(&input), black_box(&setpoints)))
+    });
+    let fingers = plain_fingers(servo.hand());
+    let plain_setpoints = setpoints.map(|s| plain_setpoint(&s));
+    let max_force = servo.config().max_force_n;
+    let plain = plain_f32::tick(
+        &fingers,
+        &input.joint_angles,
+        &input.joint_velocities,
+        &plain_setpoints,
+        max_force,
+    )
+    .expect("finite torques");
+    let servo_torques = servo.tick(&input, &setpoints).expect("tick").torques();
+    for (a, b) in plain.iter().zip(&servo_torques) {
+        assert!((Vector3::from(*a) - b).amax() < 1e-5, "{a:?} vs {b}");
+    }
+    c.bench_function("plain_f32_reference", |b| {
+        b.iter(|| {
+            plain_f32::tick(
+                black_box(&fingers),
+                black_box(&input.joint_angles),
+                black_box(&input.joint_velocities),
+                black_box(&plain_setpoints),
+                black_box(max_force),
+            )
+        })
     });
     let pose = servo.sense(&input).expect("sense");
     let senses = Senses::from_pose(&pose);
