@@ -1,7 +1,8 @@
-//! Sine and cosine for the servo's hot path, in single precision.
+//! Sine, cosine and atan2 for the servo's hot path, in single precision.
 //!
-//! Every sine and cosine of the core goes through [`sin_cos`], so the
-//! implementation is chosen in one place. On a Cortex-M4F libm's
+//! Every sine and cosine of the core goes through [`sin_cos`] (or, for
+//! arguments the caller has bounded, [`sin_cos_bounded`]), so the
+//! implementation is chosen in one place; [`atan2`] is the servo tick's. On a Cortex-M4F libm's
 //! `sinf`/`cosf` compute in f64, which the single-precision FPU emulates in
 //! software: about 1,250 instructions a call, most of a servo tick. This
 //! version stays in f32 throughout:
@@ -62,15 +63,103 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     // Round half away from zero; `as` truncates and |x 2/pi| < 2^13.
     let q = x * core::f32::consts::FRAC_2_PI;
     let k = (q + if q < 0.0 { -0.5 } else { 0.5 }) as i32;
-    let kf = k as f32;
+    reduced(x, k as f32, k as u32)
+}
+
+/// 1.5 2^23: adding it to |q| < 2^22 rounds q to an integer (half to even)
+/// in the low bits of the sum's significand.
+const ROUNDER: f32 = 12_582_912.0;
+
+/// [`sin_cos`] for `|x| <= REDUCTION_LIMIT`, without the checks: the servo
+/// tick bounds all its joint angles in one pass instead of once a call.
+///
+/// The same reduction and polynomials as [`sin_cos`], and the same value,
+/// but for two cases where both are as accurate: the sine of -0 is +0, and
+/// where `x 2/pi` falls halfway between integers it rounds to even (by
+/// adding [`ROUNDER`], three instructions against eight), not away from
+/// zero. Outside the range the result is wrong, and for NaN or infinite `x`
+/// it is NaN.
+#[inline(always)]
+pub fn sin_cos_bounded(x: f32) -> (f32, f32) {
+    let rounded = x * core::f32::consts::FRAC_2_PI + ROUNDER;
+    reduced(x, rounded - ROUNDER, rounded.to_bits())
+}
+
+/// `(sin x, cos x)` given `kf`, the multiple of pi/2 nearest `x` (an
+/// integer), and `quadrant`, whose low two bits are `kf`'s.
+#[inline(always)]
+fn reduced(x: f32, kf: f32, quadrant: u32) -> (f32, f32) {
     let y = ((x - kf * PIO2_1) - kf * PIO2_2) - kf * PIO2_3;
     let (s, c) = (sin_kernel(y), cos_kernel(y));
-    match k & 3 {
+    match quadrant & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// pi/4 in two parts: 20 significant bits (so `n PIO4_HI` is exact for
+/// n <= 4) and the f32 rounding of the rest; their sum is within 2.6e-14
+/// of pi/4.
+const PIO4_HI: f32 = 0.785_397_53;
+const PIO4_LO: f32 = 6.337_954e-7;
+
+/// atan2(y, x) in radians, in [-pi, pi], as `libm::atan2f` defines it
+/// (the angle of the point (x, y); signed zeros and infinities included).
+///
+/// f32 throughout: the ratio `t = min(|x|, |y|) / max(|x|, |y|)` in [0, 1],
+/// a minimax polynomial for atan on [0, 1] (`t + t z P(z)`, `z = t^2`, P of
+/// degree 8, fitted for this crate: 6.5e-8 rad in f32), then the octant as
+/// `n pi/4 +- atan(t)` with n pi/4 in two parts, so the only rounding of
+/// size is the final sum's. Within 2.2e-7 rad (measured 2.0e-7) of the f64
+/// atan2 of the same input (tests/trig_accuracy.rs). Zeros, infinities and NaN go to
+/// `libm::atan2f`.
+#[inline]
+pub fn atan2(y: f32, x: f32) -> f32 {
+    let den = x.abs().max(y.abs());
+    // Fails for den = 0 (both zero), den infinite and NaN.
+    if !(den > 0.0 && den <= f32::MAX) {
+        return libm::atan2f(y, x);
+    }
+    atan2_finite(y, x)
+}
+
+/// [`atan2`] for finite `x` and `y`, not both zero, without the checks
+/// (the spherical servo's tick, which has ruled those out already).
+#[inline(always)]
+pub(crate) fn atan2_finite(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let steep = ay > ax;
+    let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
+    let t = num / den;
+    let z = t * t;
+    let p = (((((((1.602_295e-3 * -z + 1.002_499_6e-2) * z - 2.944_527_4e-2) * z
+        + 5.612_604e-2)
+        * z
+        - 8.289_678_4e-2)
+        * z
+        + 1.091_024_9e-1)
+        * z
+        - 1.425_545_7e-1)
+        * z
+        + 1.999_761_9e-1)
+        * z
+        - 3.333_326_3e-1;
+    let mut atan_t = t + t * (z * p);
+    let mut n = 0.0;
+    if steep {
+        // pi/2 - atan(t).
+        n = 2.0;
+        atan_t = -atan_t;
+    }
+    // x = -0.0 counts as negative, as in libm: pi - angle.
+    if x.is_sign_negative() {
+        n = 4.0 - n;
+        atan_t = -atan_t;
+    }
+    let a = n * PIO4_HI + (atan_t + n * PIO4_LO);
+    a.copysign(y)
 }
 
 /// Cephes `sinf` polynomial, for |y| <= pi/4 (a little beyond is harmless).

@@ -109,3 +109,148 @@ proptest! {
         prop_assert!((f64::from(c) - libm::cos(f64::from(x))).abs() <= MAX_ABS_ERROR);
     }
 }
+
+/// atan2's bound, 2.2e-7 rad: near pi the final sum's rounding alone is half
+/// an ulp of pi (1.2e-7); the ratio and the polynomial add the rest.
+const ATAN2_MAX_ABS_ERROR: f64 = 2.2e-7;
+
+fn atan2_error(y: f32, x: f32) -> f64 {
+    let e = (f64::from(twirl_core::trig::atan2(y, x)) - f64::from(y).atan2(f64::from(x))).abs();
+    if e.is_nan() { f64::INFINITY } else { e }
+}
+
+/// Points on circles of radius 1e-30 to 1e30 every 1e-5 rad or so, and
+/// the points next to both axes and both diagonals, bit by bit.
+#[test]
+fn atan2_dense_round_the_circle() {
+    let mut worst = (0.0_f64, 0.0_f32, 0.0_f32);
+    for radius in [1e-30_f64, 1e-3, 0.05, 1.0, 7.0e3, 1e30] {
+        for i in 0..=600_000 {
+            let a = -core::f64::consts::PI + core::f64::consts::TAU * f64::from(i) / 600_000.0;
+            let (y, x) = ((radius * a.sin()) as f32, (radius * a.cos()) as f32);
+            let e = atan2_error(y, x);
+            if e > worst.0 {
+                worst = (e, y, x);
+            }
+        }
+    }
+    for d in -64..=64_i32 {
+        for (y, x) in [
+            (1.0_f32, 1.0_f32),
+            (1.0, 0.0),
+            (0.0, 1.0),
+            (1.0, 0.414_213_57),
+        ] {
+            // Below zero's bits lie NaNs: nudge zero to the smallest
+            // subnormals of either sign instead.
+            let nudge = |v: f32| {
+                let n = f32::from_bits(v.to_bits().wrapping_add_signed(d.abs()));
+                if v == 0.0 && d < 0 {
+                    -n
+                } else if d < 0 {
+                    f32::from_bits(v.to_bits() - d.unsigned_abs())
+                } else {
+                    n
+                }
+            };
+            for (sy, sx) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+                for (yy, xx) in [(nudge(y) * sy, x * sx), (y * sy, nudge(x) * sx)] {
+                    let e = atan2_error(yy, xx);
+                    if e > worst.0 {
+                        worst = (e, yy, xx);
+                    }
+                }
+            }
+        }
+    }
+    println!("atan2: worst {:.3e} at ({}, {})", worst.0, worst.1, worst.2);
+    assert!(
+        worst.0 <= ATAN2_MAX_ABS_ERROR,
+        "error {:e} at y = {}, x = {}",
+        worst.0,
+        worst.1,
+        worst.2
+    );
+}
+
+#[test]
+fn atan2_special_values_as_libm() {
+    let specials = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::MIN_POSITIVE,
+        f32::MAX,
+    ];
+    for &y in &specials {
+        for &x in &specials {
+            let (ours, libm) = (twirl_core::trig::atan2(y, x), libm::atan2f(y, x));
+            assert!(
+                (ours - libm).abs() <= 2.4e-7 && ours.is_sign_negative() == libm.is_sign_negative(),
+                "atan2({y}, {x}) = {ours}, libm {libm}"
+            );
+        }
+    }
+    assert!(twirl_core::trig::atan2(f32::NAN, 1.0).is_nan());
+    assert!(twirl_core::trig::atan2(1.0, f32::NAN).is_nan());
+}
+
+proptest! {
+    #[test]
+    fn atan2_any_finite_input_within_the_bound(
+        y in proptest::num::f32::NORMAL | proptest::num::f32::SUBNORMAL | proptest::num::f32::ZERO,
+        x in proptest::num::f32::NORMAL | proptest::num::f32::SUBNORMAL | proptest::num::f32::ZERO,
+    ) {
+        prop_assert!(atan2_error(y, x) <= ATAN2_MAX_ABS_ERROR, "atan2({}, {})", y, x);
+    }
+
+    #[test]
+    fn bounded_sin_cos_within_the_bound(x in -REDUCTION_LIMIT..REDUCTION_LIMIT) {
+        let (s, c) = twirl_core::trig::sin_cos_bounded(x);
+        prop_assert!((f64::from(s) - libm::sin(f64::from(x))).abs() <= MAX_ABS_ERROR);
+        prop_assert!((f64::from(c) - libm::cos(f64::from(x))).abs() <= MAX_ABS_ERROR);
+    }
+}
+
+#[test]
+fn bounded_sin_cos_dense_and_next_to_half_pi() {
+    let (err, at) = max_error(
+        grid(-10.0, 10.0, 2_000_000),
+        twirl_core::trig::sin_cos_bounded,
+    );
+    assert!(err <= MAX_ABS_ERROR, "error {err:e} at x = {at}");
+    let k_max = (f64::from(REDUCTION_LIMIT) / core::f64::consts::FRAC_PI_2) as i32;
+    let xs = (-k_max..=k_max).flat_map(|k| {
+        let centre = (f64::from(k) * core::f64::consts::FRAC_PI_2) as f32;
+        (-4..=4).map(move |d: i32| f32::from_bits(centre.to_bits().wrapping_add_signed(d)))
+    });
+    let xs = xs.filter(|x| x.abs() <= REDUCTION_LIMIT);
+    let (err, at) = max_error(xs, twirl_core::trig::sin_cos_bounded);
+    assert!(err <= MAX_ABS_ERROR, "error {err:e} at x = {at}");
+}
+
+#[test]
+fn bounded_sin_cos_is_sin_cos_at_tiny_and_limits() {
+    assert_eq!(twirl_core::trig::sin_cos_bounded(-0.0), (0.0, 1.0));
+    for x in [
+        0.0,
+        1e-30,
+        -1e-30,
+        -1e-6,
+        2.4e-4,
+        -2.5e-4,
+        f32::MIN_POSITIVE,
+        REDUCTION_LIMIT,
+        -REDUCTION_LIMIT,
+    ] {
+        let (a, b) = (twirl_core::trig::sin_cos_bounded(x), sin_cos(x));
+        assert_eq!(
+            (a.0.to_bits(), a.1.to_bits()),
+            (b.0.to_bits(), b.1.to_bits()),
+            "x = {x}"
+        );
+    }
+}
