@@ -34,6 +34,7 @@
 //! # let _ = tau; let _ = Vector3::<f32>::zeros();
 //! ```
 
+mod chain;
 mod error;
 mod geometry;
 mod hand;
@@ -41,6 +42,7 @@ pub mod inverse;
 mod kinematics;
 mod layout;
 
+pub use chain::{ChainPosture, FingerChain};
 pub use error::{GeometryError, InverseKinematicsError, KinematicsError, Layout};
 pub use geometry::{
     AXIS_UNIT_TOLERANCE, FingerGeometry, Joint, MIN_DISTAL_SINE, MIN_LINK_LENGTH_M,

@@ -1,0 +1,302 @@
+//! Forward kinematics in closed form for the project's two finger layouts:
+//! the servo tick's fast path.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::geometry::FingerGeometry;
+use crate::trig::sin_cos_bounded;
+
+/// A finger's forward kinematics and Jacobian in closed form, for the two
+/// layouts the constructors build ([`FingerGeometry::stanford_jpl`],
+/// [`FingerGeometry::planar`]).
+///
+/// The chain of [`FingerGeometry`] (`R_i = R_{i-1} Rot(axis_i, q_i)`,
+/// `p_{i+1} = p_i + R_i link_i`) is the same; with its axes and links along
+/// the base frame's x, y and z the rotations multiply out. In the base frame,
+/// with `c_i = cos q_i`, `s_i = sin q_i` and `c_23 = cos(q2 + q3)`:
+///
+/// ```text
+/// Stanford/JPL (joint 1 about x, joints 2 and 3 about y, links along x):
+///   rho = l2 s2 + lf s23,  u = l2 c2 + lf c23
+///   tip = (k + u, s1 rho, -c1 rho)
+///   J   = | 0        -rho      -lf s23    |
+///         | c1 rho    s1 u      s1 lf c23 |
+///         | s1 rho   -c1 u     -c1 lf c23 |
+/// Planar (all axes along z, links along x; c_1i = cos(q1 + .. + qi)):
+///   tip = sum_i l_i (c_1i, s_1i, 0),  J column i = z x (tip - p_i)
+/// ```
+///
+/// Three sines and cosines and a few dozen products, against the generic
+/// chain's three 3x3 matrix products. World vectors follow by the base
+/// rotation: `J_world q' = R_0 (J q')` and `J_world^T F = J^T (R_0^T F)`,
+/// so the world Jacobian is never formed. Equal to
+/// [`FingerGeometry::kinematics`] up to rounding (tests/finger_kinematics.rs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FingerChain {
+    base_position: Vector3<f32>,
+    base_rotation: Matrix3<f32>,
+    form: Form,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Form {
+    /// Knuckle k, middle link l2, contact length lf, m.
+    StanfordJpl {
+        knuckle: f32,
+        middle: f32,
+        contact: f32,
+    },
+    /// l1, l2, l3, m.
+    Planar { links: [f32; 3] },
+}
+
+/// One posture of a [`FingerChain`]: the fingertip in the world, and what
+/// the Jacobian and the distal link's direction are made of, in the base
+/// frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainPosture {
+    /// The nominal contact (the servo's fingertip), world, m.
+    pub tip: Vector3<f32>,
+    local: Local,
+}
+
+/// The Jacobian's factors, kept as the closed form gives them (no zero
+/// entries stored, no world-frame product formed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Local {
+    /// sin and cos of q1 and of q2 + q3, rho and u (see [`FingerChain`]).
+    StanfordJpl {
+        s1: f32,
+        c1: f32,
+        s23: f32,
+        c23: f32,
+        rho: f32,
+        u: f32,
+    },
+    /// Joint i to the tip, (x, y) for i = 1, 2, 3, and the distal
+    /// direction's (cos, sin).
+    Planar { d: [[f32; 2]; 3], distal: [f32; 2] },
+}
+
+/// `v` is `(a, 0, 0)` exactly.
+fn along_x(v: &Vector3<f32>) -> Option<f32> {
+    (v.y == 0.0 && v.z == 0.0).then_some(v.x)
+}
+
+impl FingerChain {
+    /// The closed form of `finger`, or `None` when its joints are not laid
+    /// out as one of the two constructors lays them (axes exactly along the
+    /// base frame's axes, links along its x): such a finger keeps the
+    /// generic [`FingerGeometry::kinematics`].
+    ///
+    /// Checks the layout only; [`FingerGeometry::validate`] the rest.
+    pub fn new(finger: &FingerGeometry) -> Option<Self> {
+        let [j1, j2, j3] = &finger.joints;
+        let links = [along_x(&j1.link)?, along_x(&j2.link)?, along_x(&j3.link)?];
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        let form = if j1.axis == x && j2.axis == y && j3.axis == y {
+            Form::StanfordJpl {
+                knuckle: links[0],
+                middle: links[1],
+                contact: links[2],
+            }
+        } else if j1.axis == z && j2.axis == z && j3.axis == z {
+            Form::Planar { links }
+        } else {
+            return None;
+        };
+        Some(Self {
+            base_position: finger.base_position,
+            base_rotation: *finger.base_rotation.matrix(),
+            form,
+        })
+    }
+
+    /// The posture at joint angles `q` (rad), unchecked: the caller bounds
+    /// `|q_i| <= trig::REDUCTION_LIMIT` (NaN or larger angles give NaN or
+    /// wrong numbers, never a panic).
+    #[inline(always)]
+    pub fn posture(&self, q: &[f32; 3]) -> ChainPosture {
+        let (tip, local) = match self.form {
+            Form::StanfordJpl {
+                knuckle,
+                middle,
+                contact,
+            } => {
+                let (s1, c1) = sin_cos_bounded(q[0]);
+                let (s2, c2) = sin_cos_bounded(q[1]);
+                let (s23, c23) = sin_cos_bounded(q[1] + q[2]);
+                let rho = middle * s2 + contact * s23;
+                let u = middle * c2 + contact * c23;
+                let tip = Vector3::new(knuckle + u, s1 * rho, -c1 * rho);
+                (
+                    tip,
+                    Local::StanfordJpl {
+                        s1,
+                        c1,
+                        s23,
+                        c23,
+                        rho,
+                        u,
+                    },
+                )
+            }
+            Form::Planar {
+                links: [l1, l2, l3],
+            } => {
+                let (s1, c1) = sin_cos_bounded(q[0]);
+                let (s12, c12) = sin_cos_bounded(q[0] + q[1]);
+                let (s123, c123) = sin_cos_bounded(q[0] + q[1] + q[2]);
+                let d3 = [l3 * c123, l3 * s123];
+                let d2 = [d3[0] + l2 * c12, d3[1] + l2 * s12];
+                let d1 = [d2[0] + l1 * c1, d2[1] + l1 * s1];
+                (
+                    Vector3::new(d1[0], d1[1], 0.0),
+                    Local::Planar {
+                        d: [d1, d2, d3],
+                        distal: [c123, s123],
+                    },
+                )
+            }
+        };
+        ChainPosture {
+            tip: self.base_position + self.base_rotation * tip,
+            local,
+        }
+    }
+
+    /// The Jacobian `d tip / d q` in the base frame, m/rad.
+    pub fn jacobian(&self, posture: &ChainPosture) -> Matrix3<f32> {
+        match (posture.local, self.form) {
+            (
+                Local::StanfordJpl {
+                    s1,
+                    c1,
+                    s23,
+                    c23,
+                    rho,
+                    u,
+                },
+                Form::StanfordJpl { contact, .. },
+            ) => {
+                let (ls, lc) = (contact * s23, contact * c23);
+                #[rustfmt::skip]
+                let j = Matrix3::new(
+                    0.0, -rho, -ls,
+                    c1 * rho, s1 * u, s1 * lc,
+                    s1 * rho, -c1 * u, -c1 * lc,
+                );
+                j
+            }
+            (Local::Planar { d, .. }, _) => {
+                #[rustfmt::skip]
+                let j = Matrix3::new(
+                    -d[0][1], -d[1][1], -d[2][1],
+                    d[0][0], d[1][0], d[2][0],
+                    0.0, 0.0, 0.0,
+                );
+                j
+            }
+            // A posture of another chain: no closed form applies.
+            _ => Matrix3::from_element(f32::NAN),
+        }
+    }
+
+    /// The fingertip's world velocity `J q'` (m/s) for joint rates `q_dot`
+    /// (rad/s).
+    #[inline(always)]
+    pub fn tip_velocity(&self, posture: &ChainPosture, q_dot: &[f32; 3]) -> Vector3<f32> {
+        let [w1, w2, w3] = *q_dot;
+        let base = match posture.local {
+            Local::StanfordJpl {
+                s1,
+                c1,
+                s23,
+                c23,
+                rho,
+                u,
+            } => {
+                let lf = self.contact_length();
+                let w = u * w2 + lf * c23 * w3;
+                Vector3::new(
+                    -(rho * w2 + lf * s23 * w3),
+                    c1 * rho * w1 + s1 * w,
+                    s1 * rho * w1 - c1 * w,
+                )
+            }
+            Local::Planar { d, .. } => {
+                let x = d[0][0] * w1 + d[1][0] * w2 + d[2][0] * w3;
+                let y = d[0][1] * w1 + d[1][1] * w2 + d[2][1] * w3;
+                Vector3::new(-y, x, 0.0)
+            }
+        };
+        self.base_rotation * base
+    }
+
+    /// Eq. 20 at this posture: `tau = J^T F` (N m) for a world force `F`
+    /// (N), unchecked.
+    #[inline(always)]
+    pub fn joint_torques(&self, posture: &ChainPosture, force: &Vector3<f32>) -> Vector3<f32> {
+        let g = self.base_rotation.tr_mul(force);
+        match posture.local {
+            Local::StanfordJpl {
+                s1,
+                c1,
+                s23,
+                c23,
+                rho,
+                u,
+            } => {
+                let lf = self.contact_length();
+                let across = s1 * g.y - c1 * g.z;
+                Vector3::new(
+                    rho * (c1 * g.y + s1 * g.z),
+                    u * across - rho * g.x,
+                    lf * (c23 * across - s23 * g.x),
+                )
+            }
+            Local::Planar { d, .. } => Vector3::new(
+                d[0][0] * g.y - d[0][1] * g.x,
+                d[1][0] * g.y - d[1][1] * g.x,
+                d[2][0] * g.y - d[2][1] * g.x,
+            ),
+        }
+    }
+
+    /// The joint axes (unit, the columns of the distal link's angular
+    /// velocity Jacobian) and the distal link's direction (unit), in the
+    /// base frame.
+    #[inline(always)]
+    pub fn distal_frame(&self, posture: &ChainPosture) -> ([Vector3<f32>; 3], Vector3<f32>) {
+        match posture.local {
+            Local::StanfordJpl {
+                s1, c1, s23, c23, ..
+            } => {
+                let hinge = Vector3::new(0.0, c1, s1);
+                (
+                    [Vector3::x(), hinge, hinge],
+                    Vector3::new(c23, s1 * s23, -c1 * s23),
+                )
+            }
+            Local::Planar { distal, .. } => {
+                let z = Vector3::z();
+                ([z, z, z], Vector3::new(distal[0], distal[1], 0.0))
+            }
+        }
+    }
+
+    /// l_f for the Stanford/JPL form (0 for the planar, which never asks).
+    #[inline(always)]
+    fn contact_length(&self) -> f32 {
+        match self.form {
+            Form::StanfordJpl { contact, .. } => contact,
+            Form::Planar { .. } => 0.0,
+        }
+    }
+
+    /// A world vector in the finger's base frame.
+    #[inline(always)]
+    pub fn to_base(&self, world: &Vector3<f32>) -> Vector3<f32> {
+        self.base_rotation.tr_mul(world)
+    }
+}
