@@ -48,11 +48,13 @@
 mod coords;
 mod error;
 mod frame;
+mod kernel;
 mod law;
 mod setpoint;
 
 pub use coords::{MIN_RADIUS_M, POLE_SIN_PHI, SphericalCoords, displacement};
 pub use error::SphericalError;
 pub use frame::{SphericalFrame, cartesian_to_spherical, spherical_to_cartesian};
+pub use kernel::spherical_force_unchecked;
 pub use law::{SphericalForce, cartesian_force, spherical_error, spherical_force, stiffness_force};
 pub use setpoint::SphericalSetpoint;

@@ -1,0 +1,77 @@
+//! Eqs 14-19 on inputs already checked: the servo tick's fast path.
+
+use nalgebra::Vector3;
+
+use super::{MIN_RADIUS_M, POLE_SIN_PHI, SphericalSetpoint};
+use crate::trig::atan2_finite;
+
+/// 2 pi in two parts: the f32 rounding and the rest (their sum is within
+/// 7.2e-15 of 2 pi). `d - TAU_HI` is exact for d in [pi, 2 pi] (Sterbenz),
+/// so a wrap costs one rounding.
+const TAU_HI: f32 = core::f32::consts::TAU;
+const TAU_LO: f32 = -1.748_455_5e-7;
+
+/// [`spherical_force`](super::spherical_force)'s equations without its
+/// checks, for a caller that has checked its inputs: the set point
+/// validated ([`SphericalSetpoint::validate`]) and `theta_o` its azimuth
+/// wrapped into (-pi, pi]; `r` (eq 14, fingertip to origin) and `velocity`
+/// (what eq 19's damping acts on) finite and in the frame's axes. Returns
+/// F_s in the frame's axes (N), or `None` where the checked call must
+/// decide: the fingertip within [`MIN_RADIUS_M`] of the origin, or r on the
+/// polar axis (`sin phi <= POLE_SIN_PHI`). A result may overflow to
+/// infinity or NaN for huge finite inputs: the caller checks it.
+///
+/// The same equations as the checked call, arranged to cost less:
+/// - eq 17's sines and cosines from the components (`sin phi = r_xy / r`,
+///   `cos theta = r_x / r_xy`, ...), the angles by [`atan2`](crate::trig::atan2);
+/// - eq 15's `r sin phi` is `r_xy`; the theta error (both angles in
+///   (-pi, pi]) wraps by one compare and a two-part 2 pi; the phi error
+///   needs no wrap off the pole (both in (0, pi));
+/// - eq 19's `K_s F` as `F_r r / |r| + F_theta e_theta + F_phi e_phi`, the
+///   columns of eq 18 written from the components.
+///
+/// Its results agree with the checked call to rounding
+/// (twirl-servo's force_servo tests) and with an f64 evaluation to 1e-5 N m
+/// in torque over the golden cases (tests/servo_golden.rs).
+#[inline(always)]
+pub fn spherical_force_unchecked(
+    r: &Vector3<f32>,
+    velocity: &Vector3<f32>,
+    setpoint: &SphericalSetpoint,
+    theta_o: f32,
+) -> Option<Vector3<f32>> {
+    let (rx, ry, rz) = (r.x, r.y, r.z);
+    let r_xy_sq = rx * rx + ry * ry;
+    let norm = twirl_fpu::sqrt(r_xy_sq + rz * rz);
+    let r_xy = twirl_fpu::sqrt(r_xy_sq);
+    // Also false for NaN: the checked call names what is wrong.
+    if !(norm >= MIN_RADIUS_M && r_xy > POLE_SIN_PHI * norm) {
+        return None;
+    }
+    let theta = atan2_finite(ry, rx);
+    let phi = atan2_finite(r_xy, rz);
+    let mut d_theta = theta - theta_o;
+    if d_theta > core::f32::consts::PI {
+        d_theta = (d_theta - TAU_HI) - TAU_LO;
+    } else if d_theta <= -core::f32::consts::PI {
+        d_theta = (d_theta + TAU_HI) + TAU_LO;
+    }
+    let d_phi = phi - setpoint.phi_o;
+    // Eqs 15 and 16.
+    let k = &setpoint.stiffness;
+    let f_r = setpoint.bias.x + k.x * (norm - setpoint.r_o);
+    let f_theta = setpoint.bias.y + k.y * (r_xy * d_theta);
+    let f_phi = setpoint.bias.z + k.z * (norm * d_phi);
+    // Eqs 18 and 19.
+    let (inv_norm, inv_xy) = (1.0 / norm, 1.0 / r_xy);
+    let (cos_theta, sin_theta) = (rx * inv_xy, ry * inv_xy);
+    let (sin_phi, cos_phi) = (r_xy * inv_norm, rz * inv_norm);
+    let along_r = f_r * inv_norm;
+    let phi_xy = f_phi * cos_phi;
+    let kv = setpoint.damping;
+    Some(Vector3::new(
+        rx * along_r - sin_theta * f_theta + cos_theta * phi_xy - kv * velocity.x,
+        ry * along_r + cos_theta * f_theta + sin_theta * phi_xy - kv * velocity.y,
+        rz * along_r - sin_phi * f_phi - kv * velocity.z,
+    ))
+}
