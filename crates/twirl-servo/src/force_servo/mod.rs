@@ -43,11 +43,14 @@
 //! assert!((out.fingers[0].force + tip.normalize()).norm() < 1e-5);
 //! ```
 
+mod checked;
 mod error;
+mod fast_tick;
 mod sensing;
 mod servo;
 mod setpoint;
 
+pub use checked::CheckedSetpoints;
 pub use error::{ForceServoSetupError, ServoConfigError, ServoError, ServoErrorKind};
 pub use sensing::{ContactLocation, ObjectEstimate};
 pub use servo::{FingerOutput, ForceServo, HandInput, HandOutput, HandPose, ServoConfig};

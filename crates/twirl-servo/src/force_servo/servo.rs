@@ -1,7 +1,7 @@
 //! The three-finger servo tick: joint angles and set points in, torques out.
 
 use nalgebra::Vector3;
-use twirl_core::finger::{FingerKinematics, HandGeometry};
+use twirl_core::finger::{FingerChain, FingerKinematics, HandGeometry};
 use twirl_core::finite::check_entries;
 use twirl_core::spherical::{SphericalForce, SphericalFrame, spherical_force};
 
@@ -108,6 +108,9 @@ impl Default for ServoConfig {
 pub struct ForceServo {
     hand: HandGeometry,
     config: ServoConfig,
+    /// The fingers' closed-form kinematics for
+    /// [`tick_torques`](Self::tick_torques), when all three have one.
+    pub(super) chains: Option<[FingerChain; 3]>,
 }
 
 impl ForceServo {
@@ -121,7 +124,13 @@ impl ForceServo {
                 value: config.max_force_n,
             }));
         }
-        Ok(Self { hand, config })
+        let [a, b, c] = hand.fingers.each_ref().map(FingerChain::new);
+        let chains = a.zip(b).zip(c).map(|((a, b), c)| [a, b, c]);
+        Ok(Self {
+            hand,
+            config,
+            chains,
+        })
     }
 
     /// The hand.
@@ -283,6 +292,16 @@ fn distal_moment(
     distal: &Vector3<f32>,
     omega: &Vector3<f32>,
 ) -> Result<Vector3<f32>, (&'static str, f32)> {
+    distal_checks(hold)?;
+    Ok(
+        distal.cross(&hold.direction) * hold.stiffness_nm_per_rad
+            - omega * hold.damping_nms_per_rad,
+    )
+}
+
+/// The distal hold's gains finite and >= 0, its direction finite; else the
+/// first bad field and its value.
+pub(super) fn distal_checks(hold: &DistalHold) -> Result<(), (&'static str, f32)> {
     let checks = [
         ("distal.stiffness_nm_per_rad", hold.stiffness_nm_per_rad),
         ("distal.damping_nms_per_rad", hold.damping_nms_per_rad),
@@ -292,9 +311,5 @@ fn distal_moment(
             return Err((field, value));
         }
     }
-    check_entries("distal.direction", hold.direction.iter()).map_err(|e| (e.field, e.value))?;
-    Ok(
-        distal.cross(&hold.direction) * hold.stiffness_nm_per_rad
-            - omega * hold.damping_nms_per_rad,
-    )
+    check_entries("distal.direction", hold.direction.iter()).map_err(|e| (e.field, e.value))
 }

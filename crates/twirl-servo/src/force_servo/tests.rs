@@ -2,6 +2,7 @@ use super::*;
 use core::f32::consts::FRAC_PI_2;
 use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
+use std::format;
 use std::string::ToString;
 use twirl_core::finger::{FingerGeometry, HandGeometry, PlanarDimensions, StanfordJplHandLayout};
 use twirl_core::proptest_strategies::wild_f32;
@@ -448,4 +449,214 @@ fn the_force_limit_holds_for_forces_whose_square_overflows() {
     assert!((f.force.norm() - 5.0).abs() < 1e-5, "{}", f.force);
     let direction = (f.spherical.force / f.spherical.force.amax()).normalize();
     assert!((f.force.normalize() - direction).norm() < 1e-6);
+}
+
+/// The fast tick's result for `setpoints`, checked first as a caller would.
+fn fast(
+    servo: &ForceServo,
+    input: &HandInput,
+    setpoints: &[FingerSetpoint; 3],
+) -> Result<[[f32; 3]; 3], ServoError> {
+    let checked = CheckedSetpoints::new(setpoints)?;
+    let mut torques = [[f32::NAN; 3]; 3];
+    servo.tick_torques(input, &checked, &mut torques)?;
+    Ok(torques)
+}
+
+/// A set point of a servo's size about any of the three kinds of origin,
+/// in a turned frame or not, with or without a distal hold.
+fn servo_setpoint() -> impl Strategy<Value = FingerSetpoint> {
+    use twirl_core::proptest_strategies::{rotation3, spherical_setpoint, unit_vector3};
+    (
+        spherical_setpoint(),
+        prop_oneof![
+            prop::array::uniform3(-0.1f32..0.1).prop_map(|p| Origin::World(p.into())),
+            (0usize..3).prop_map(Origin::Fingertip),
+            Just(Origin::ObjectCentre),
+        ],
+        prop_oneof![Just(None), rotation3().prop_map(Some)],
+        prop_oneof![
+            Just(DampingReference::World),
+            Just(DampingReference::Origin)
+        ],
+        prop_oneof![
+            Just(None),
+            (unit_vector3(), 0.0f32..0.1, 0.0f32..0.01).prop_map(|(direction, k, b)| Some(
+                DistalHold {
+                    direction,
+                    stiffness_nm_per_rad: k,
+                    damping_nms_per_rad: b,
+                }
+            )),
+        ],
+    )
+        .prop_map(
+            |(spherical, origin, orientation, damping_reference, distal)| FingerSetpoint {
+                origin,
+                orientation: orientation.unwrap_or_else(Rotation3::identity),
+                spherical,
+                damping_reference,
+                distal,
+            },
+        )
+}
+
+proptest! {
+    /// The fast tick gives the checked tick's torques on every hand layout
+    /// it has a closed form for: to rounding, relative to the 5 N limit's
+    /// torque scale; and the same error where the checked tick errs.
+    #[test]
+    fn fast_tick_is_the_tick(
+        layout in 0usize..3,
+        dq in prop::array::uniform9(-0.3f32..0.3),
+        qd in prop::array::uniform9(-2.0f32..2.0),
+        setpoints in prop::array::uniform3(servo_setpoint()),
+        object in prop::array::uniform6(-0.05f32..0.05),
+    ) {
+        let (hand, nominal) = match layout {
+            0 => (HandGeometry::default(), StanfordJplHandLayout::default().nominal_joint_angles()),
+            1 => (
+                twirl_core::finger::AxialHandLayout::default().hand().unwrap(),
+                twirl_core::finger::AxialHandLayout::default().nominal_joint_angles(),
+            ),
+            _ => (planar_hand(), [[0.3, -0.4, 0.2]; 3]),
+        };
+        let servo = ForceServo::new(hand, ServoConfig::default()).unwrap();
+        let mut input = HandInput::new(
+            core::array::from_fn(|f| core::array::from_fn(|j| nominal[f][j] + dq[3 * f + j])),
+            core::array::from_fn(|f| core::array::from_fn(|j| qd[3 * f + j])),
+        );
+        input.object = Some(ObjectEstimate {
+            pose: nalgebra::Isometry3::translation(object[0], object[1], object[2]),
+            velocity: Vector3::new(object[3], object[4], object[5]),
+        });
+        let slow = servo.tick(&input, &setpoints).map(|o| o.torques());
+        match (fast(&servo, &input, &setpoints), slow) {
+            (Ok(a), Ok(b)) => {
+                for (a, b) in a.iter().zip(&b) {
+                    prop_assert!((Vector3::from(*a) - b).amax() < 2e-5, "{a:?} vs {b}");
+                }
+            }
+            (a, b) => prop_assert_eq!(a.map(|_| ()), b.map(|_| ())),
+        }
+    }
+
+    /// Any input at all, NaN, infinite and huge numbers included: the fast
+    /// tick errs exactly where the checked tick does, with its error, and
+    /// otherwise gives finite torques.
+    #[test]
+    fn fast_tick_errs_as_the_tick(
+        q in prop::array::uniform9(wild_f32()),
+        qd in prop::array::uniform9(wild_f32()),
+        fields in prop::array::uniform12(wild_f32()),
+        origin in prop_oneof![
+            prop::array::uniform3(wild_f32()).prop_map(|p| Origin::World(p.into())),
+            (0usize..4).prop_map(Origin::Fingertip),
+            Just(Origin::ObjectCentre),
+        ],
+    ) {
+        let servo = ForceServo::new(HandGeometry::default(), ServoConfig::default()).unwrap();
+        let nominal = StanfordJplHandLayout::default().nominal_joint_angles();
+        let angles = core::array::from_fn(|f| core::array::from_fn(|j| {
+            let v = q[3 * f + j];
+            if fields[11] > 0.0 { nominal[f][j] + v.clamp(-0.2, 0.2) } else { v }
+        }));
+        let velocities = core::array::from_fn(|f| core::array::from_fn(|j| qd[3 * f + j]));
+        let input = HandInput::new(angles, velocities);
+        let [r_o, theta_o, phi_o, b0, b1, b2, k0, k1, k2, damping, hold, _] = fields;
+        let sp = FingerSetpoint {
+            distal: (hold > 1.0).then_some(DistalHold {
+                direction: Vector3::new(b0, b1, b2),
+                stiffness_nm_per_rad: k0,
+                damping_nms_per_rad: damping,
+            }),
+            ..FingerSetpoint::new(origin, SphericalSetpoint {
+                r_o, theta_o, phi_o,
+                bias: Vector3::new(b0, b1, b2),
+                stiffness: Vector3::new(k0, k1, k2),
+                damping,
+            })
+        };
+        let setpoints = [sp, FingerSetpoint { origin: Origin::World(Vector3::zeros()), ..sp }, sp];
+        let slow = servo.tick(&input, &setpoints);
+        let quick = fast(&servo, &input, &setpoints);
+        match (&quick, &slow) {
+            (Ok(t), Ok(_)) => prop_assert!(t.iter().flatten().all(|v| v.is_finite())),
+            (Err(_), Err(_)) if CheckedSetpoints::new(&setpoints).is_err() => {
+                // Refused where it entered, before the sensors: the tick
+                // refuses these set points with good sensors too.
+                let still = HandInput::new(nominal, [[0.0; 3]; 3]);
+                prop_assert!(servo.tick(&still, &setpoints).is_err());
+            }
+            _ => prop_assert_eq!(format!("{:?}", quick.map(|_| ())), format!("{:?}", slow.map(|_| ()))),
+        }
+    }
+}
+
+#[test]
+fn bad_sensor_values_and_set_points_are_the_ticks_errors() {
+    let servo = servo(planar_hand());
+    let input = HandInput::new([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    let own = FingerSetpoint::new(
+        Origin::Fingertip(2),
+        setpoint(0.1, 0.0, [1.0, 0.0, 0.0], [0.0; 3], 0.0),
+    );
+    let err = CheckedSetpoints::new(&[idle(), idle(), own]).unwrap_err();
+    assert_eq!(err, servo.tick(&input, &[idle(), idle(), own]).unwrap_err());
+    let mut negative = idle();
+    negative.spherical.stiffness.y = -1.0;
+    let err = CheckedSetpoints::new(&[idle(), negative, idle()]).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "fingers[1]: stiffness.theta must be >= 0, got -1"
+    );
+    // -0.0 is a gain of zero: the cheap pass doubts it, the exact check
+    // takes it.
+    let mut zero = idle();
+    zero.spherical.stiffness.x = -0.0;
+    assert!(CheckedSetpoints::new(&[zero, idle(), idle()]).is_ok());
+    let mut turned = idle();
+    turned.orientation =
+        Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_element(f32::NAN));
+    let err = CheckedSetpoints::new(&[idle(), idle(), turned]).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "fingers[2]: orientation must be finite, got NaN"
+    );
+    let checked_idle = [idle(); 3];
+    let checked = CheckedSetpoints::new(&checked_idle).unwrap();
+    let mut torques = [[7.0; 3]; 3];
+    for (f, j, bad) in [
+        (1, 2, f32::NAN),
+        (2, 0, f32::INFINITY),
+        (0, 1, f32::NEG_INFINITY),
+    ] {
+        let mut nan = input;
+        nan.joint_velocities[f][j] = bad;
+        let err = servo
+            .tick_torques(&nan, &checked, &mut torques)
+            .unwrap_err();
+        let slow = servo.tick(&nan, &checked_idle).unwrap_err();
+        // Debug, so that a NaN value compares equal.
+        assert_eq!(format!("{err:?}"), format!("{slow:?}"));
+        assert!(err.to_string().contains("joint_velocities"), "{err}");
+        let mut nan = input;
+        nan.joint_angles[f][j] = bad;
+        let fast = servo.tick_torques(&nan, &checked, &mut torques);
+        let slow = servo.tick(&nan, &checked_idle);
+        assert_eq!(
+            format!("{:?}", fast.map(|_| ())),
+            format!("{:?}", slow.map(|_| ()))
+        );
+    }
+    // A finite angle beyond the bounded sine's range is no error: the
+    // checked tick takes it.
+    let mut far = input;
+    far.joint_angles[0][1] = 1e30;
+    let mut t = torques;
+    servo.tick_torques(&far, &checked, &mut t).unwrap();
+    let slow = servo.tick(&far, &checked_idle).unwrap().torques();
+    assert_eq!(t, slow.map(|v| [v.x, v.y, v.z]));
+    // Nothing written on an error.
+    assert_eq!(torques, [[7.0; 3]; 3]);
 }

@@ -1,0 +1,184 @@
+//! The servo tick's fast path: joint torques only, set points checked
+//! beforehand, one cheap pass over the sensors.
+
+use nalgebra::Vector3;
+use twirl_core::finger::ChainPosture;
+use twirl_core::spherical::spherical_force_unchecked;
+use twirl_core::trig::REDUCTION_LIMIT;
+
+use super::checked::{CheckedSetpoints, sum_is_finite};
+use super::error::ServoError;
+use super::servo::{ForceServo, HandInput};
+use super::setpoint::{DampingReference, Origin};
+
+impl ForceServo {
+    /// One servo tick, torques only, written into `torques` (N m, finger by
+    /// finger): the torques of [`Self::tick`] for the same input and set
+    /// points, to rounding, at a fraction of its cost (`benches/servo.rs`;
+    /// on a Cortex-M4F, firmware/README.md).
+    ///
+    /// The set points were checked when they entered
+    /// ([`CheckedSetpoints::new`]). The sensor values are checked here in
+    /// one pass: every joint velocity finite and every joint angle within
+    /// [`REDUCTION_LIMIT`] (a sum, so any NaN or infinity fails it), and the
+    /// result once more before it is written. The equations are those of
+    /// [`Self::tick`] in closed form: each finger's
+    /// [`FingerChain`](twirl_core::finger::FingerChain), eqs 14-19 by
+    /// [`spherical_force_unchecked`], the force limit, eq 20 (and the
+    /// distal hold's `W^T M`).
+    ///
+    /// Whatever the fast path does not take (a check that fails, the
+    /// fingertip on its origin or on the polar axis, a result that is not
+    /// finite, a finger with no closed form) goes to [`Self::tick`], which
+    /// returns the torques or names the error: the fast path adds no
+    /// behaviour of its own.
+    ///
+    /// # Errors
+    /// [`Self::tick`]'s, for the same input; `torques` is then left as it
+    /// was.
+    pub fn tick_torques(
+        &self,
+        input: &HandInput,
+        setpoints: &CheckedSetpoints<'_>,
+        torques: &mut [[f32; 3]; 3],
+    ) -> Result<(), ServoError> {
+        match self.fast_torques(input, setpoints) {
+            Some(t) => {
+                *torques = t;
+                Ok(())
+            }
+            None => self.checked_torques(input, setpoints, torques),
+        }
+    }
+
+    /// [`Self::tick`]'s torques into `torques`, or its error: out of line,
+    /// so that the fast path's frame stays small.
+    #[cold]
+    #[inline(never)]
+    fn checked_torques(
+        &self,
+        input: &HandInput,
+        setpoints: &CheckedSetpoints<'_>,
+        torques: &mut [[f32; 3]; 3],
+    ) -> Result<(), ServoError> {
+        *torques = self
+            .tick(input, setpoints.setpoints())?
+            .torques()
+            .map(Into::into);
+        Ok(())
+    }
+
+    /// The fast path, or `None` where [`Self::tick`] must decide.
+    #[inline(always)]
+    fn fast_torques(
+        &self,
+        input: &HandInput,
+        setpoints: &CheckedSetpoints<'_>,
+    ) -> Option<[[f32; 3]; 3]> {
+        let chains = self.chains.as_ref()?;
+        let (q, q_dot) = (&input.joint_angles, &input.joint_velocities);
+        let mut angles = 0.0;
+        let mut rates = 0.0;
+        for (qf, rf) in q.iter().zip(q_dot) {
+            for (a, r) in qf.iter().zip(rf) {
+                angles += a.abs();
+                rates += r;
+            }
+        }
+        // False for any NaN, an infinite angle or rate, or an angle sum
+        // beyond the bounded sine's range.
+        if !(angles + rates * 0.0 <= REDUCTION_LIMIT) {
+            return None;
+        }
+        let postures = [
+            chains[0].posture(&q[0]),
+            chains[1].posture(&q[1]),
+            chains[2].posture(&q[2]),
+        ];
+        let tips = [postures[0].tip, postures[1].tip, postures[2].tip];
+        let velocities = [
+            chains[0].tip_velocity(&postures[0], &q_dot[0]),
+            chains[1].tip_velocity(&postures[1], &q_dot[1]),
+            chains[2].tip_velocity(&postures[2], &q_dot[2]),
+        ];
+        let fingertips = Fingertips {
+            tips: &tips,
+            velocities: &velocities,
+        };
+        let t0 = self.finger_torques(0, &postures[0], &fingertips, input, setpoints)?;
+        let t1 = self.finger_torques(1, &postures[1], &fingertips, input, setpoints)?;
+        let t2 = self.finger_torques(2, &postures[2], &fingertips, input, setpoints)?;
+        let sum = (t0.x + t0.y + t0.z) + (t1.x + t1.y + t1.z) + (t2.x + t2.y + t2.z);
+        sum_is_finite(sum).then_some([t0.into(), t1.into(), t2.into()])
+    }
+
+    /// One finger's torques on the fast path, or `None`.
+    #[inline(always)]
+    fn finger_torques(
+        &self,
+        f: usize,
+        posture: &ChainPosture,
+        fingertips: &Fingertips<'_>,
+        input: &HandInput,
+        setpoints: &CheckedSetpoints<'_>,
+    ) -> Option<Vector3<f32>> {
+        let chain = self.chains.as_ref()?.get(f)?;
+        let s = setpoints.setpoints().get(f)?;
+        let (origin, origin_velocity) = match s.origin {
+            Origin::World(p) => (p, Vector3::zeros()),
+            Origin::Fingertip(j) => (*fingertips.tips.get(j)?, *fingertips.velocities.get(j)?),
+            Origin::ObjectCentre => {
+                let object = input.object.as_ref()?;
+                let (c, v) = (&object.pose.translation.vector, &object.velocity);
+                if !sum_is_finite(c.x + c.y + c.z + v.x + v.y + v.z) {
+                    return None;
+                }
+                (*c, *v)
+            }
+        };
+        let mut velocity = *fingertips.velocities.get(f)?;
+        if s.damping_reference == DampingReference::Origin {
+            velocity -= origin_velocity;
+        }
+        let mut r = origin - posture.tip;
+        let rotated = *setpoints.rotated.get(f)?;
+        let turn = s.orientation.matrix();
+        if rotated {
+            r = turn * r;
+            velocity = turn * velocity;
+        }
+        let theta_o = *setpoints.theta_o.get(f)?;
+        let mut force = spherical_force_unchecked(&r, &velocity, &s.spherical, theta_o)?;
+        if rotated {
+            force = turn.tr_mul(&force);
+        }
+        let max_force = self.config().max_force_n;
+        let n2 = force.norm_squared();
+        if n2 > max_force * max_force {
+            force *= max_force / twirl_fpu::sqrt(n2);
+        }
+        let mut tau = chain.joint_torques(posture, &force);
+        if let Some(hold) = &s.distal {
+            // W^T M in the base frame, where the axes are.
+            let (axes, distal) = chain.distal_frame(posture);
+            let w = input.joint_velocities.get(f)?;
+            let omega = axes[0] * w[0] + axes[1] * w[1] + axes[2] * w[2];
+            let target = chain.to_base(&hold.direction);
+            let moment = distal.cross(&target) * hold.stiffness_nm_per_rad
+                - omega * hold.damping_nms_per_rad;
+            tau += Vector3::new(
+                axes[0].dot(&moment),
+                axes[1].dot(&moment),
+                axes[2].dot(&moment),
+            );
+        }
+        Some(tau)
+    }
+}
+
+/// Every fingertip and its velocity, world: where a finger's origin may
+/// sit.
+struct Fingertips<'a> {
+    tips: &'a [Vector3<f32>; 3],
+    velocities: &'a [Vector3<f32>; 3],
+}
