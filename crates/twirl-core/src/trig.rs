@@ -102,7 +102,7 @@ fn reduced(x: f32, kf: f32, quadrant: u32) -> (f32, f32) {
 /// pi/4 in two parts: 20 significant bits (so `n PIO4_HI` is exact for
 /// n <= 4) and the f32 rounding of the rest; their sum is within 2.6e-14
 /// of pi/4.
-const PIO4_HI: f32 = 0.785_397_53;
+const PIO4_HI: f32 = 0.785_397_5;
 const PIO4_LO: f32 = 6.337_954e-7;
 
 /// atan2(y, x) in radians, in [-pi, pi], as `libm::atan2f` defines it
@@ -118,15 +118,18 @@ const PIO4_LO: f32 = 6.337_954e-7;
 #[inline]
 pub fn atan2(y: f32, x: f32) -> f32 {
     let den = x.abs().max(y.abs());
-    // Fails for den = 0 (both zero), den infinite and NaN.
-    if !(den > 0.0 && den <= f32::MAX) {
+    // Fails for den = 0 (both zero), den infinite and NaN; y = +-0 goes to
+    // libm too, for the sign of its +-0 and +-pi.
+    if !(den > 0.0 && den <= f32::MAX) || y == 0.0 {
         return libm::atan2f(y, x);
     }
     atan2_finite(y, x)
 }
 
 /// [`atan2`] for finite `x` and `y`, not both zero, without the checks
-/// (the spherical servo's tick, which has ruled those out already).
+/// (the spherical servo's tick, which has ruled those out already). Signs
+/// by comparison, not by sign bit: for y = -0 it gives +0 or +pi where
+/// libm gives -0 or -pi (the same angle).
 #[inline(always)]
 pub(crate) fn atan2_finite(y: f32, x: f32) -> f32 {
     let (ax, ay) = (x.abs(), y.abs());
@@ -153,13 +156,14 @@ pub(crate) fn atan2_finite(y: f32, x: f32) -> f32 {
         n = 2.0;
         atan_t = -atan_t;
     }
-    // x = -0.0 counts as negative, as in libm: pi - angle.
-    if x.is_sign_negative() {
+    // pi - angle. (x = -0 only with y nonzero: steep, where pi/2 - 0 and
+    // pi - (pi/2 + 0) agree.)
+    if x < 0.0 {
         n = 4.0 - n;
         atan_t = -atan_t;
     }
     let a = n * PIO4_HI + (atan_t + n * PIO4_LO);
-    a.copysign(y)
+    if y < 0.0 { -a } else { a }
 }
 
 /// Cephes `sinf` polynomial, for |y| <= pi/4 (a little beyond is harmless).

@@ -9,7 +9,7 @@ use twirl_core::proptest_strategies::{
     finger_geometry, joint_angles, planar_finger, stanford_jpl_finger, vector3,
 };
 
-/// Tip, J q', J^T F and the distal frame of both forms agree, to the
+/// Tip, J q', J^T F and a distal hold's torques of both forms agree, to the
 /// generic chain's own rounding (its three rotation products: about 1e-6
 /// on a unit axis, tests/finger_kinematics.rs).
 fn same_as_generic(
@@ -28,11 +28,14 @@ fn same_as_generic(
     prop_assert!((v - k.jacobian * qd).amax() < 1e-5);
     let tau = chain.joint_torques(&p, f);
     prop_assert!((tau - k.joint_torques(f).unwrap()).amax() < 1e-5);
-    let (axes, distal) = chain.distal_frame(&p);
-    for i in 0..3 {
-        prop_assert!((rotation * axes[i] - k.joint_axes[i]).amax() < 1e-5);
-    }
-    prop_assert!((rotation * distal - k.distal_direction).amax() < 1e-5);
+    // A distal hold's W^T M, with M from the generic chain's axes.
+    let target = Vector3::new(0.3, -0.8, 0.52).normalize();
+    let (stiffness, damping) = (0.05, 0.004);
+    let omega = k.angular_jacobian() * qd;
+    let moment = k.distal_direction.cross(&target) * stiffness - omega * damping;
+    let hold = chain.distal_hold_torques(&p, &(*qd).into(), &target, stiffness, damping);
+    let generic = k.angular_jacobian().tr_mul(&moment);
+    prop_assert!((hold - generic).amax() < 5e-7, "{} vs {}", hold, generic);
     prop_assert!((chain.to_base(&k.tip) - rotation.tr_mul(&k.tip)).amax() < 1e-7);
     Ok(())
 }

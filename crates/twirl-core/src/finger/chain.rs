@@ -160,7 +160,7 @@ impl FingerChain {
             }
         };
         ChainPosture {
-            tip: self.base_position + self.base_rotation * tip,
+            tip: self.base_position + self.in_world(&tip),
             local,
         }
     }
@@ -230,14 +230,14 @@ impl FingerChain {
                 Vector3::new(-y, x, 0.0)
             }
         };
-        self.base_rotation * base
+        self.in_world(&base)
     }
 
     /// Eq. 20 at this posture: `tau = J^T F` (N m) for a world force `F`
     /// (N), unchecked.
     #[inline(always)]
     pub fn joint_torques(&self, posture: &ChainPosture, force: &Vector3<f32>) -> Vector3<f32> {
-        let g = self.base_rotation.tr_mul(force);
+        let g = self.to_base(force);
         match posture.local {
             Local::StanfordJpl {
                 s1,
@@ -263,24 +263,44 @@ impl FingerChain {
         }
     }
 
-    /// The joint axes (unit, the columns of the distal link's angular
-    /// velocity Jacobian) and the distal link's direction (unit), in the
-    /// base frame.
+    /// A moment on the distal link as joint torques, `W^T M` (N m), for
+    /// the moment `M = k (d x target) - b w` of a distal hold: `d` the
+    /// distal link's direction, `w = W q'` its angular velocity, `W` the
+    /// angular Jacobian (its columns the joint axes), `target` (unit,
+    /// world), `k` (N m/rad) and `b` (N m s/rad). In the base frame, where
+    /// the axes are x and (0, c1, s1) (planar: all z), so the products
+    /// with their zeros are never formed.
     #[inline(always)]
-    pub fn distal_frame(&self, posture: &ChainPosture) -> ([Vector3<f32>; 3], Vector3<f32>) {
+    pub fn distal_hold_torques(
+        &self,
+        posture: &ChainPosture,
+        q_dot: &[f32; 3],
+        target: &Vector3<f32>,
+        k: f32,
+        b: f32,
+    ) -> Vector3<f32> {
+        let t = self.to_base(target);
+        let [w1, w2, w3] = *q_dot;
         match posture.local {
             Local::StanfordJpl {
                 s1, c1, s23, c23, ..
             } => {
-                let hinge = Vector3::new(0.0, c1, s1);
-                (
-                    [Vector3::x(), hinge, hinge],
-                    Vector3::new(c23, s1 * s23, -c1 * s23),
-                )
+                // d = (c23, s1 s23, -c1 s23); w = (w1, c1 w23, s1 w23).
+                let (dy, dz) = (s1 * s23, -c1 * s23);
+                let w23 = w2 + w3;
+                let m = Vector3::new(
+                    k * (dy * t.z - dz * t.y) - b * w1,
+                    k * (dz * t.x - c23 * t.z) - b * (c1 * w23),
+                    k * (c23 * t.y - dy * t.x) - b * (s1 * w23),
+                );
+                let hinge = c1 * m.y + s1 * m.z;
+                Vector3::new(m.x, hinge, hinge)
             }
-            Local::Planar { distal, .. } => {
-                let z = Vector3::z();
-                ([z, z, z], Vector3::new(distal[0], distal[1], 0.0))
+            Local::Planar { distal: [c, s], .. } => {
+                // d = (c, s, 0), w = (0, 0, w1 + w2 + w3): only M_z turns
+                // the joints.
+                let m_z = k * (c * t.y - s * t.x) - b * (w1 + w2 + w3);
+                Vector3::new(m_z, m_z, m_z)
             }
         }
     }
@@ -294,9 +314,36 @@ impl FingerChain {
         }
     }
 
-    /// A world vector in the finger's base frame.
+    /// A world vector in the finger's base frame, `R_0^T v`.
     #[inline(always)]
-    pub fn to_base(&self, world: &Vector3<f32>) -> Vector3<f32> {
-        self.base_rotation.tr_mul(world)
+    pub fn to_base(&self, v: &Vector3<f32>) -> Vector3<f32> {
+        rotate_back(&self.base_rotation, v)
     }
+
+    /// A base-frame vector in the world, `R_0 v`.
+    #[inline(always)]
+    fn in_world(&self, v: &Vector3<f32>) -> Vector3<f32> {
+        rotate(&self.base_rotation, v)
+    }
+}
+
+/// `m v` for a 3x3 `m`, written out (nalgebra's generic product copies
+/// `m` first, which costs more on the M4F; firmware/README.md).
+#[inline(always)]
+pub fn rotate(m: &Matrix3<f32>, v: &Vector3<f32>) -> Vector3<f32> {
+    Vector3::new(
+        m.m11 * v.x + m.m12 * v.y + m.m13 * v.z,
+        m.m21 * v.x + m.m22 * v.y + m.m23 * v.z,
+        m.m31 * v.x + m.m32 * v.y + m.m33 * v.z,
+    )
+}
+
+/// `m^T v` for a 3x3 `m`, written out: a rotation's inverse.
+#[inline(always)]
+pub fn rotate_back(m: &Matrix3<f32>, v: &Vector3<f32>) -> Vector3<f32> {
+    Vector3::new(
+        m.m11 * v.x + m.m21 * v.y + m.m31 * v.z,
+        m.m12 * v.x + m.m22 * v.y + m.m32 * v.z,
+        m.m13 * v.x + m.m23 * v.y + m.m33 * v.z,
+    )
 }

@@ -42,7 +42,7 @@ pub mod inverse;
 mod kinematics;
 mod layout;
 
-pub use chain::{ChainPosture, FingerChain};
+pub use chain::{ChainPosture, FingerChain, rotate, rotate_back};
 pub use error::{GeometryError, InverseKinematicsError, KinematicsError, Layout};
 pub use geometry::{
     AXIS_UNIT_TOLERANCE, FingerGeometry, Joint, MIN_DISTAL_SINE, MIN_LINK_LENGTH_M,

@@ -14,9 +14,11 @@ const TAU_LO: f32 = -1.748_455_5e-7;
 /// [`spherical_force`](super::spherical_force)'s equations without its
 /// checks, for a caller that has checked its inputs: the set point
 /// validated ([`SphericalSetpoint::validate`]) and `theta_o` its azimuth
-/// wrapped into (-pi, pi]; `r` (eq 14, fingertip to origin) and `velocity`
-/// (what eq 19's damping acts on) finite and in the frame's axes. Returns
-/// F_s in the frame's axes (N), or `None` where the checked call must
+/// wrapped into (-pi, pi]; `r` (eq 14, fingertip to origin) finite and in
+/// the frame's axes. Returns `K_s F`, eq 19's force before its damping, in
+/// the frame's axes (N): the caller subtracts `k_v v` in whichever axes it
+/// has v (turning both back to the world gives the same `k_v v`), and
+/// turns the rest. `None` where the checked call must
 /// decide: the fingertip within [`MIN_RADIUS_M`] of the origin, or r on the
 /// polar axis (`sin phi <= POLE_SIN_PHI`). A result may overflow to
 /// infinity or NaN for huge finite inputs: the caller checks it.
@@ -28,7 +30,8 @@ const TAU_LO: f32 = -1.748_455_5e-7;
 ///   (-pi, pi]) wraps by one compare and a two-part 2 pi; the phi error
 ///   needs no wrap off the pole (both in (0, pi));
 /// - eq 19's `K_s F` as `F_r r / |r| + F_theta e_theta + F_phi e_phi`, the
-///   columns of eq 18 written from the components.
+///   columns of eq 18 written from the components; its damping left to
+///   the caller.
 ///
 /// Its results agree with the checked call to rounding
 /// (twirl-servo's force_servo tests) and with an f64 evaluation to 1e-5 N m
@@ -36,7 +39,6 @@ const TAU_LO: f32 = -1.748_455_5e-7;
 #[inline(always)]
 pub fn spherical_force_unchecked(
     r: &Vector3<f32>,
-    velocity: &Vector3<f32>,
     setpoint: &SphericalSetpoint,
     theta_o: f32,
 ) -> Option<Vector3<f32>> {
@@ -68,10 +70,9 @@ pub fn spherical_force_unchecked(
     let (sin_phi, cos_phi) = (r_xy * inv_norm, rz * inv_norm);
     let along_r = f_r * inv_norm;
     let phi_xy = f_phi * cos_phi;
-    let kv = setpoint.damping;
     Some(Vector3::new(
-        rx * along_r - sin_theta * f_theta + cos_theta * phi_xy - kv * velocity.x,
-        ry * along_r + cos_theta * f_theta + sin_theta * phi_xy - kv * velocity.y,
-        rz * along_r - sin_phi * f_phi - kv * velocity.z,
+        rx * along_r - sin_theta * f_theta + cos_theta * phi_xy,
+        ry * along_r + cos_theta * f_theta + sin_theta * phi_xy,
+        rz * along_r - sin_phi * f_phi,
     ))
 }

@@ -2,7 +2,7 @@
 //! beforehand, one cheap pass over the sensors.
 
 use nalgebra::Vector3;
-use twirl_core::finger::ChainPosture;
+use twirl_core::finger::{ChainPosture, rotate, rotate_back};
 use twirl_core::spherical::spherical_force_unchecked;
 use twirl_core::trig::REDUCTION_LIMIT;
 
@@ -87,7 +87,8 @@ impl ForceServo {
         }
         // False for any NaN, an infinite angle or rate, or an angle sum
         // beyond the bounded sine's range.
-        if !(angles + rates * 0.0 <= REDUCTION_LIMIT) {
+        let in_range = angles + rates * 0.0 <= REDUCTION_LIMIT;
+        if !in_range {
             return None;
         }
         let postures = [
@@ -124,34 +125,40 @@ impl ForceServo {
     ) -> Option<Vector3<f32>> {
         let chain = self.chains.as_ref()?.get(f)?;
         let s = setpoints.setpoints().get(f)?;
-        let (origin, origin_velocity) = match s.origin {
-            Origin::World(p) => (p, Vector3::zeros()),
-            Origin::Fingertip(j) => (*fingertips.tips.get(j)?, *fingertips.velocities.get(j)?),
+        let origin = match s.origin {
+            Origin::World(p) => p,
+            Origin::Fingertip(j) => *fingertips.tips.get(j)?,
             Origin::ObjectCentre => {
                 let object = input.object.as_ref()?;
                 let (c, v) = (&object.pose.translation.vector, &object.velocity);
                 if !sum_is_finite(c.x + c.y + c.z + v.x + v.y + v.z) {
                     return None;
                 }
-                (*c, *v)
+                *c
             }
         };
         let mut velocity = *fingertips.velocities.get(f)?;
         if s.damping_reference == DampingReference::Origin {
-            velocity -= origin_velocity;
+            velocity -= match s.origin {
+                Origin::World(_) => Vector3::zeros(),
+                Origin::Fingertip(j) => *fingertips.velocities.get(j)?,
+                Origin::ObjectCentre => input.object.as_ref()?.velocity,
+            };
         }
         let mut r = origin - posture.tip;
         let rotated = *setpoints.rotated.get(f)?;
         let turn = s.orientation.matrix();
         if rotated {
-            r = turn * r;
-            velocity = turn * velocity;
+            r = rotate(turn, &r);
         }
         let theta_o = *setpoints.theta_o.get(f)?;
-        let mut force = spherical_force_unchecked(&r, &velocity, &s.spherical, theta_o)?;
+        // Eq 19 as K_s F - k_v v in the frame's axes, turned back: the
+        // damping term turns back to k_v v, so v never turns.
+        let mut force = spherical_force_unchecked(&r, &s.spherical, theta_o)?;
         if rotated {
-            force = turn.tr_mul(&force);
+            force = rotate_back(turn, &force);
         }
+        force -= velocity * s.spherical.damping;
         let max_force = self.config().max_force_n;
         let n2 = force.norm_squared();
         if n2 > max_force * max_force {
@@ -159,17 +166,12 @@ impl ForceServo {
         }
         let mut tau = chain.joint_torques(posture, &force);
         if let Some(hold) = &s.distal {
-            // W^T M in the base frame, where the axes are.
-            let (axes, distal) = chain.distal_frame(posture);
-            let w = input.joint_velocities.get(f)?;
-            let omega = axes[0] * w[0] + axes[1] * w[1] + axes[2] * w[2];
-            let target = chain.to_base(&hold.direction);
-            let moment = distal.cross(&target) * hold.stiffness_nm_per_rad
-                - omega * hold.damping_nms_per_rad;
-            tau += Vector3::new(
-                axes[0].dot(&moment),
-                axes[1].dot(&moment),
-                axes[2].dot(&moment),
+            tau += chain.distal_hold_torques(
+                posture,
+                input.joint_velocities.get(f)?,
+                &hold.direction,
+                hold.stiffness_nm_per_rad,
+                hold.damping_nms_per_rad,
             );
         }
         Some(tau)
