@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Builds the Cortex-M4F harness, runs it under QEMU (mps2-an386, -icount
-# shift=0) and checks what it prints:
-# - every "torque" line matches expected.txt (an f64 host evaluation of the
-#   same tick, see README.md) within 1e-5 N m, component by component;
-# - the tick's instruction count is below TICK_BUDGET.
+# shift=0) on the golden cases and checks what it prints:
+# - every "torque" line matches golden.txt (an f64 host evaluation of the
+#   same tick, tests/servo_golden.rs) within 1e-5 N m, component by
+#   component, and every "error" line (the bad inputs) word for word;
+# - the largest count over the cases is at most TICK_BUDGET.
 # Needs qemu-system-arm and the thumbv7em-none-eabihf target.
 set -euo pipefail
 cd "$(dirname "$0")"
 
-# Instructions for one three-finger servo tick: measured 8,600 (README.md); with
-# libm's sinf/cosf it was 28,040, so a slide back to f64 trig fails here.
-TICK_BUDGET=12000
+# Instructions for one three-finger servo tick with new set points, the
+# largest over the golden cases (README.md). The checked ForceServo::tick
+# takes about 10,000, so a slide back to it fails here.
+TICK_BUDGET=2200
 TOLERANCE=1e-5
 
 cargo build --release --quiet
@@ -24,7 +26,7 @@ fi
 printf '%s\n' "$out"
 
 # Same torque lines in the same order, numbers within TOLERANCE.
-if ! paste -d '|' <(grep '^torque' <<<"$out") <(grep '^torque' expected.txt) | awk -F'|' -v tol="$TOLERANCE" '
+if ! paste -d '|' <(grep '^torque' <<<"$out") <(grep '^torque' golden.txt) | awk -F'|' -v tol="$TOLERANCE" '
   {
     n = split($1, a, " "); m = split($2, b, " ")
     if (n != m || a[1] != b[1] || a[2] != b[2]) { print "torque line mismatch: " $1 " vs " $2; bad = 1; next }
@@ -35,17 +37,22 @@ if ! paste -d '|' <(grep '^torque' <<<"$out") <(grep '^torque' expected.txt) | a
     lines++
   }
   END { if (lines == 0) { print "no torque lines"; bad = 1 } exit bad }'; then
-  echo "FAIL: torques differ from expected.txt" >&2
+  echo "FAIL: torques differ from golden.txt" >&2
   exit 1
 fi
-if [ "$(grep -c '^torque' <<<"$out")" != "$(grep -c '^torque' expected.txt)" ]; then
-  echo "FAIL: torque line count differs from expected.txt" >&2
+if [ "$(grep -c '^torque' <<<"$out")" != "$(grep -c '^torque' golden.txt)" ]; then
+  echo "FAIL: torque line count differs from golden.txt" >&2
+  exit 1
+fi
+if ! diff <(grep '^error' <<<"$out") <(grep '^error' golden.txt); then
+  echo "FAIL: the bad inputs' errors differ from golden.txt" >&2
   exit 1
 fi
 
 tick=$(sed -n 's/^instructions tick: \([0-9]*\)$/\1/p' <<<"$out")
-if [ -z "$tick" ] || [ "$tick" -ge "$TICK_BUDGET" ]; then
+if [ -z "$tick" ] || [ "$tick" -gt "$TICK_BUDGET" ]; then
   echo "FAIL: tick took ${tick:-?} instructions, budget $TICK_BUDGET" >&2
   exit 1
 fi
-echo "OK: torques within $TOLERANCE N m of expected.txt; tick $tick instructions (budget $TICK_BUDGET)"
+cases=$(grep -c '^instructions case' <<<"$out")
+echo "OK: $cases cases' torques within $TOLERANCE N m of golden.txt, $(grep -c '^error' <<<"$out") errors as the host's; largest tick $tick instructions (budget $TICK_BUDGET)"

@@ -2,7 +2,7 @@
 //!
 //! Under QEMU with `-icount shift=0` every guest instruction takes 1 ns of
 //! virtual time and SysTick, clocked from the core, advances once per 40
-//! instructions (FACTS.md; [`calibrate`] measures it each run). Counts are
+//! instructions ([`calibrate`] measures it each run). Counts are
 //! the same run after run. DWT CYCCNT reads 0 under QEMU, so SysTick it is.
 
 use cortex_m::peripheral::SYST;

@@ -1,13 +1,15 @@
-//! The servo's cost on a Cortex-M4F, measured under QEMU (mps2-an386).
+//! The servo's cost and results on a Cortex-M4F, measured under QEMU
+//! (mps2-an386).
 //!
-//! RTIC-style: `init` builds the resources once (the servo for the hand,
-//! joint states, set points); the tick, `twirl_servo`'s
-//! `ForceServo::tick`, is then a task that reads them and returns joint
-//! torques. Prints, by semihosting, the instruction counts of
-//! `sin_cos` (ours and libm's), of the tick's parts and of one three-finger
-//! tick, and the tick's torques with fixed decimals, then exits. `run.sh`
-//! compares the torques with `expected.txt` and the tick's count with its
-//! budget.
+//! Reads the golden cases (`golden.txt`, written by the host's
+//! tests/servo_golden.rs), runs one servo tick on each (`tick::tick`: the
+//! set points checked as they enter, then `ForceServo::tick_torques`) and
+//! prints, by semihosting, each case's torques with fixed decimals or its
+//! error, the instructions it took, and the largest count over the cases.
+//! `run.sh` compares the torques with the file's f64 ones, the errors
+//! with the file's word for word, and the largest count with its budget.
+//! It also prints the cost of `sin_cos` (ours and libm's) and of the
+//! checked `ForceServo::tick` on the first case, for comparison.
 
 #![no_std]
 #![no_main]
@@ -16,21 +18,23 @@ use core::hint::black_box;
 
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use nalgebra::Vector3;
 use panic_halt as _;
-use twirl_core::spherical::{SphericalFrame, spherical_force};
-use twirl_servo::force_servo::{ForceServoSetupError, ServoError};
+use twirl_core::finger::HandGeometry;
+use twirl_servo::force_servo::{ForceServo, ForceServoSetupError, ServoConfig};
 
 mod count;
-mod inputs;
+mod golden;
 mod tick;
+
+/// The cases, inputs and expected results (the harness reads the inputs).
+const GOLDEN: &str = include_str!("../golden.txt");
 
 #[entry]
 fn main() -> ! {
     let code = match cortex_m::Peripherals::take().map(run) {
         Some(Ok(())) => debug::EXIT_SUCCESS,
         Some(Err(e)) => {
-            hprintln!("error: {}", e);
+            hprintln!("error: harness: {}", e);
             debug::EXIT_FAILURE
         }
         None => debug::EXIT_FAILURE,
@@ -41,19 +45,17 @@ fn main() -> ! {
     }
 }
 
-/// What can stop the harness (nothing, for the fixed inputs).
+/// What can stop the harness.
 enum Error {
     Setup(ForceServoSetupError),
-    Servo(ServoError),
-    Kinematics(twirl_core::finger::KinematicsError),
+    Golden(golden::ParseError),
 }
 
 impl core::fmt::Display for Error {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             Self::Setup(e) => write!(f, "servo setup: {e}"),
-            Self::Servo(e) => write!(f, "servo tick: {e}"),
-            Self::Kinematics(e) => write!(f, "kinematics: {e}"),
+            Self::Golden(e) => write!(f, "golden.txt line {} does not read", e.line),
         }
     }
 }
@@ -87,28 +89,36 @@ fn run(mut cp: cortex_m::Peripherals) -> Result<(), Error> {
     hprintln!("instructions sin_cos twirl: {}", ours);
     hprintln!("instructions sin_cos libm: {}", libm);
 
-    let res = tick::init().map_err(Error::Setup)?;
-    let finger = &res.servo.hand().fingers[1];
-    let q = black_box(res.input.joint_angles[1]);
-    let (fk, kin) = count::counts(|| black_box(finger.kinematics(&q)));
-    hprintln!("instructions finger kinematics: {}", fk * ipc);
-    let kin = kin.map_err(Error::Kinematics)?;
-    let frame = SphericalFrame::at(black_box(Vector3::new(0.0, -0.025, 0.0)));
-    let velocity = black_box(Vector3::new(0.01, 0.0, 0.0));
-    let (sph, _) = count::counts(|| {
-        black_box(spherical_force(
-            &kin.tip,
-            &velocity,
-            &frame,
-            &res.setpoints[1].spherical,
-        ))
-    });
-    hprintln!("instructions spherical_force: {}", sph * ipc);
-
-    let (t, torques) = count::counts(|| black_box(tick::tick(black_box(&res))));
-    hprintln!("instructions tick: {}", t * ipc);
-    for (i, tau) in torques.map_err(Error::Servo)?.iter().enumerate() {
-        hprintln!("torque {}: {:.9} {:.9} {:.9}", i, tau.x, tau.y, tau.z);
+    let servo =
+        ForceServo::new(HandGeometry::default(), ServoConfig::default()).map_err(Error::Setup)?;
+    let mut largest = 0;
+    for case in golden::cases(GOLDEN) {
+        let case = case.map_err(Error::Golden)?;
+        hprintln!("case {} {}", case.number, case.label);
+        let mut torques = [[0.0; 3]; 3];
+        let (c, result) = count::counts(|| {
+            tick::tick(
+                &servo,
+                black_box(&case.input),
+                black_box(&case.setpoints),
+                &mut torques,
+            )
+        });
+        match result {
+            Ok(()) => {
+                for (i, tau) in torques.iter().enumerate() {
+                    hprintln!("torque {}: {:.9} {:.9} {:.9}", i, tau[0], tau[1], tau[2]);
+                }
+                hprintln!("instructions case {}: {}", case.number, c * ipc);
+                largest = largest.max(c * ipc);
+            }
+            Err(e) => hprintln!("error: {}", e),
+        }
+        if case.number == 0 {
+            let (c, _) = count::counts(|| black_box(servo.tick(&case.input, &case.setpoints)));
+            hprintln!("instructions ForceServo::tick: {}", c * ipc);
+        }
     }
+    hprintln!("instructions tick: {}", largest);
     Ok(())
 }
