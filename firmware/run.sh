@@ -54,5 +54,5 @@ if [ -z "$tick" ] || [ "$tick" -gt "$TICK_BUDGET" ]; then
   echo "FAIL: tick took ${tick:-?} instructions, budget $TICK_BUDGET" >&2
   exit 1
 fi
-cases=$(grep -c '^instructions case' <<<"$out")
+cases=$(grep -c "^instructions case [0-9]*:" <<<"$out")
 echo "OK: $cases cases' torques within $TOLERANCE N m of golden.txt, $(grep -c '^error' <<<"$out") errors as the host's; largest tick $tick instructions (budget $TICK_BUDGET)"

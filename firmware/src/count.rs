@@ -55,3 +55,14 @@ pub fn per_call(ipc: u32, n: u32, body: impl Fn(u32), baseline: impl Fn(u32)) ->
     let (without, ()) = counts(|| (0..n).for_each(&baseline));
     (with.saturating_sub(without) * ipc + n / 2) / n
 }
+
+/// Instructions per call of `f` over `n` calls, rounded: the loop's own
+/// few instructions included, on the safe side.
+pub fn repeated<T>(ipc: u32, n: u32, mut f: impl FnMut() -> T) -> u32 {
+    let (c, ()) = counts(|| {
+        for _ in 0..n {
+            core::hint::black_box(f());
+        }
+    });
+    (c * ipc + n / 2) / n
+}

@@ -29,6 +29,9 @@ mod tick;
 /// The cases, inputs and expected results (the harness reads the inputs).
 const GOLDEN: &str = include_str!("../golden.txt");
 
+/// How often each case's tick runs for its count.
+const REPEATS: u32 = 50;
+
 #[entry]
 fn main() -> ! {
     let code = match cortex_m::Peripherals::take().map(run) {
@@ -96,21 +99,32 @@ fn run(mut cp: cortex_m::Peripherals) -> Result<(), Error> {
         let case = case.map_err(Error::Golden)?;
         hprintln!("case {} {}", case.number, case.label);
         let mut torques = [[0.0; 3]; 3];
-        let (c, result) = count::counts(|| {
-            tick::tick(
-                &servo,
-                black_box(&case.input),
-                black_box(&case.setpoints),
-                &mut torques,
-            )
-        });
+        let result = tick::tick(&servo, &case.input, &case.setpoints, &mut torques);
         match result {
             Ok(()) => {
                 for (i, tau) in torques.iter().enumerate() {
                     hprintln!("torque {}: {:.9} {:.9} {:.9}", i, tau[0], tau[1], tau[2]);
                 }
-                hprintln!("instructions case {}: {}", case.number, c * ipc);
-                largest = largest.max(c * ipc);
+                // The same tick REPEATS times: SysTick's 40-instruction
+                // step divided down to one instruction.
+                let whole = count::repeated(ipc, REPEATS, || {
+                    black_box(tick::tick(
+                        &servo,
+                        black_box(&case.input),
+                        black_box(&case.setpoints),
+                        &mut torques,
+                    ))
+                });
+                let checks = count::repeated(ipc, REPEATS, || {
+                    black_box(tick::check(black_box(&case.setpoints)))
+                });
+                hprintln!("instructions case {}: {}", case.number, whole);
+                hprintln!(
+                    "instructions case {} set point checks: {}",
+                    case.number,
+                    checks
+                );
+                largest = largest.max(whole);
             }
             Err(e) => hprintln!("error: {}", e),
         }

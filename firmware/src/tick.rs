@@ -18,3 +18,9 @@ pub fn tick(
     let checked = CheckedSetpoints::new(setpoints)?;
     servo.tick_torques(input, &checked, torques)
 }
+
+/// The set points' checks alone, for the breakdown.
+#[inline(never)]
+pub fn check(setpoints: &[FingerSetpoint; 3]) -> Result<CheckedSetpoints<'_>, ServoError> {
+    CheckedSetpoints::new(setpoints)
+}
