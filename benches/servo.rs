@@ -3,16 +3,32 @@
 //! the gait's update and the tendon layer's tension distribution around it.
 //!
 //! `plain_f32_reference` times the same tick written plainly
-//! (reference/plain_f32.rs) on the same hand and inputs, in the same run.
+//! (reference/plain_f32.rs) on the same hand and inputs, in the same run;
+//! `servo_tick_torques` is the fast tick with its set points checked anew
+//! each tick (`CheckedSetpoints::new` + `ForceServo::tick_torques`), the
+//! one to hold against it.
+//!
+//! The scheduler's own cost per base tick, with no tasks, on the fake clock
+//! and on the `std` clock; then, outside criterion (it is a real-time run,
+//! not a repeated measurement), the `std` runner at 1 kHz for
+//! `JITTER_TICKS` base ticks with the servo tick as the 250 Hz group and the
+//! tension distribution as the 1 kHz one, its release jitter and execution
+//! percentiles printed (BENCHMARKS.md).
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use nalgebra::Vector3;
 use twirl::core::finger::StanfordJplHandLayout;
 use twirl::core::spherical::SphericalSetpoint;
-use twirl::servo::force_servo::{FingerSetpoint, ForceServo, HandInput, Origin, ServoConfig};
+use twirl::servo::force_servo::{
+    CheckedSetpoints, FingerSetpoint, ForceServo, HandInput, Origin, ServoConfig,
+};
 use twirl::servo::gait::{Gait, GaitConfig, Senses};
+use twirl::servo::runner::{Runner, RunnerConfig, StdClock};
+use twirl::servo::scheduler::{
+    FORCE_GROUP, ManualClock, MonotonicClock, Release, Scheduler, SchedulerConfig, TENDON_GROUP,
+};
 use twirl::servo::tendon::FingerTendons;
 
 #[path = "reference/plain_f32.rs"]
@@ -80,6 +96,22 @@ fn bench(c: &mut Criterion) {
     c.bench_function("servo_tick_three_fingers", |b| {
         b.iter(|| servo.tick(black_box(&input), black_box(&setpoints)))
     });
+    let mut fast = [[0.0; 3]; 3];
+    let checked = CheckedSetpoints::new(&setpoints).expect("valid set points");
+    servo
+        .tick_torques(&input, &checked, &mut fast)
+        .expect("fast tick");
+    let servo_torques = servo.tick(&input, &setpoints).expect("tick").torques();
+    for (a, b) in fast.iter().zip(&servo_torques) {
+        assert!((Vector3::from(*a) - b).amax() < 1e-6, "{a:?} vs {b}");
+    }
+    c.bench_function("servo_tick_torques", |b| {
+        b.iter(|| {
+            let setpoints = black_box(&setpoints);
+            let checked = CheckedSetpoints::new(setpoints)?;
+            servo.tick_torques(black_box(&input), &checked, &mut fast)
+        })
+    });
     let fingers = plain_fingers(servo.hand());
     let plain_setpoints = setpoints.map(|s| plain_setpoint(&s));
     let max_force = servo.config().max_force_n;
@@ -91,7 +123,6 @@ fn bench(c: &mut Criterion) {
         max_force,
     )
     .expect("finite torques");
-    let servo_torques = servo.tick(&input, &setpoints).expect("tick").torques();
     for (a, b) in plain.iter().zip(&servo_torques) {
         assert!((Vector3::from(*a) - b).amax() < 1e-5, "{a:?} vs {b}");
     }
@@ -127,5 +158,79 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
-criterion_main!(benches);
+/// The scheduler's cost per base tick with no tasks: the paper's two
+/// groups, released on the grid (`now` the next release), on the fake
+/// clock and on the `std` clock (whose reads for execution time and
+/// jitter are most of it).
+fn scheduler_overhead(c: &mut Criterion) {
+    let mut none = |_: &Release| {};
+    let manual = ManualClock::new(0);
+    let mut scheduler = Scheduler::new(SchedulerConfig::paper(), &manual, 0).expect("paper");
+    c.bench_function("scheduler_base_tick_fake_clock", |b| {
+        b.iter(|| {
+            let now = scheduler.next_release_ns();
+            manual.set_ns(now);
+            scheduler.tick(black_box(now), &mut none)
+        })
+    });
+    let clock = StdClock::new();
+    let mut scheduler = Scheduler::new(SchedulerConfig::paper(), clock, 0).expect("paper");
+    c.bench_function("scheduler_base_tick_std_clock", |b| {
+        b.iter(|| {
+            let now = scheduler.next_release_ns();
+            scheduler.tick(black_box(now), &mut none)
+        })
+    });
+}
+
+/// Base ticks of the 1 kHz real-time run (3 s).
+const JITTER_TICKS: u64 = 3_000;
+
+/// The `std` runner at 1 kHz (`SchedulerConfig::fast`: tension
+/// distribution every tick, the servo tick every 4th), its percentiles
+/// printed.
+fn runner_jitter() {
+    let layout = StanfordJplHandLayout::default();
+    let servo = ForceServo::new(layout.hand().expect("default hand"), ServoConfig::default())
+        .expect("default servo");
+    let input = HandInput::new(layout.nominal_joint_angles(), [[0.1, -0.2, 0.3]; 3]);
+    let setpoints = setpoints();
+    let tendons = FingerTendons::default();
+    let mut torques = [[0.0; 3]; 3];
+    let mut tensions = 0.0;
+    let mut tasks = |release: &Release| match release.group {
+        FORCE_GROUP => {
+            if let Ok(checked) = CheckedSetpoints::new(&setpoints) {
+                black_box(servo.tick_torques(&input, &checked, &mut torques).is_ok());
+            }
+        }
+        TENDON_GROUP => {
+            for tau in &torques {
+                if let Ok(t) = tendons.tensions(&Vector3::from(*tau)) {
+                    tensions += black_box(t).sum();
+                }
+            }
+        }
+        _ => {}
+    };
+    let clock = StdClock::new();
+    let first = clock.now_ns() + 1_000_000;
+    let scheduler = Scheduler::new(SchedulerConfig::fast(), clock, first).expect("fast");
+    let mut runner = Runner::new(scheduler, RunnerConfig::default());
+    runner.run_ticks(&mut tasks, JITTER_TICKS);
+    black_box(tensions);
+    println!(
+        "std runner at 1 kHz, {JITTER_TICKS} base ticks (group 0 tension distribution 1 kHz, group 1 servo tick 250 Hz):"
+    );
+    println!("{}", runner.report());
+}
+
+criterion_group!(benches, bench, scheduler_overhead);
+
+fn main() {
+    benches();
+    if std::env::args().any(|a| a == "--bench") {
+        runner_jitter();
+    }
+    Criterion::default().configure_from_args().final_summary();
+}

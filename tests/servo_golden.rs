@@ -512,7 +512,7 @@ fn bad_inputs(good: &str) -> Vec<(&'static str, String)> {
             "origin_own_finger",
             replace(4, "finger 1 tip 2", "finger 1 tip 1"),
         ),
-        ("no_object", replace(2, &lines[2].to_owned(), "object none")),
+        ("no_object", replace(2, lines[2], "object none")),
     ]
 }
 
@@ -571,6 +571,7 @@ fn golden_text() -> String {
     for (label, body, expect_ok) in bodies {
         let block = format!("case {number} {label}\n{body}");
         let case = golden::cases(&block).next().unwrap().unwrap();
+        assert_eq!((case.number, case.label), (number, label));
         let fast = CheckedSetpoints::new(&case.setpoints).and_then(|c| {
             let mut t = [[0.0; 3]; 3];
             servo.tick_torques(&case.input, &c, &mut t).map(|()| t)
