@@ -4,15 +4,22 @@
 # - every "torque" line matches golden.txt (an f64 host evaluation of the
 #   same tick, tests/servo_golden.rs) within 1e-5 N m, component by
 #   component, and every "error" line (the bad inputs) word for word;
-# - the largest count over the cases is at most TICK_BUDGET.
+# - the largest count over the cases is at most TICK_BUDGET;
+# - the whole loop on the scheduler ran with no task failing and its
+#   largest base tick is at most BASE_TICK_BUDGET.
 # Needs qemu-system-arm and the thumbv7em-none-eabihf target.
 set -euo pipefail
 cd "$(dirname "$0")"
 
 # Instructions for one three-finger servo tick with new set points, the
-# largest over the golden cases (README.md). The checked ForceServo::tick
-# takes about 10,000, so a slide back to it fails here.
-TICK_BUDGET=2200
+# largest over the golden cases (README.md): 2,200-2,238 measured,
+# depending on how LTO lays out the binary. The checked ForceServo::tick
+# takes about 9,700, so a slide back to it fails here.
+TICK_BUDGET=2250
+# The largest base tick of the whole loop (the scheduler, the tendon
+# group, and the force group's sensing, gait update, checks and tick):
+# 21,080 measured.
+BASE_TICK_BUDGET=22000
 TOLERANCE=1e-5
 
 cargo build --release --quiet
@@ -54,5 +61,14 @@ if [ -z "$tick" ] || [ "$tick" -gt "$TICK_BUDGET" ]; then
   echo "FAIL: tick took ${tick:-?} instructions, budget $TICK_BUDGET" >&2
   exit 1
 fi
+if ! grep -q '^loop: [0-9]* base ticks, 0 task failures' <<<"$out"; then
+  echo "FAIL: the whole loop's tasks failed" >&2
+  exit 1
+fi
+base=$(sed -n 's/^instructions base tick largest: \([0-9]*\)$/\1/p' <<<"$out")
+if [ -z "$base" ] || [ "$base" -gt "$BASE_TICK_BUDGET" ]; then
+  echo "FAIL: a base tick took ${base:-?} instructions, budget $BASE_TICK_BUDGET" >&2
+  exit 1
+fi
 cases=$(grep -c "^instructions case [0-9]*:" <<<"$out")
-echo "OK: $cases cases' torques within $TOLERANCE N m of golden.txt, $(grep -c '^error' <<<"$out") errors as the host's; largest tick $tick instructions (budget $TICK_BUDGET)"
+echo "OK: $cases cases' torques within $TOLERANCE N m of golden.txt, $(grep -c '^error' <<<"$out") errors as the host's; largest tick $tick instructions (budget $TICK_BUDGET); largest base tick $base (budget $BASE_TICK_BUDGET)"

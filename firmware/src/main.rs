@@ -19,8 +19,15 @@ use core::hint::black_box;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use panic_halt as _;
-use twirl_core::finger::HandGeometry;
-use twirl_servo::force_servo::{ForceServo, ForceServoSetupError, ServoConfig};
+use twirl_core::finger::{HandGeometry, StanfordJplHandLayout};
+use twirl_servo::force_servo::{
+    CheckedSetpoints, ForceServo, ForceServoSetupError, HandInput, ServoConfig, ServoError,
+};
+use twirl_servo::gait::{Gait, GaitConfig, GaitError, Senses};
+use twirl_servo::scheduler::{
+    FORCE_GROUP, ManualClock, Release, Scheduler, SchedulerConfig, SchedulerError, TENDON_GROUP,
+};
+use twirl_servo::tendon::FingerTendons;
 
 mod count;
 mod golden;
@@ -52,6 +59,9 @@ fn main() -> ! {
 enum Error {
     Setup(ForceServoSetupError),
     Golden(golden::ParseError),
+    Servo(ServoError),
+    Gait(GaitError),
+    Scheduler(SchedulerError),
 }
 
 impl core::fmt::Display for Error {
@@ -59,6 +69,9 @@ impl core::fmt::Display for Error {
         match self {
             Self::Setup(e) => write!(f, "servo setup: {e}"),
             Self::Golden(e) => write!(f, "golden.txt line {} does not read", e.line),
+            Self::Servo(e) => write!(f, "servo: {e}"),
+            Self::Gait(e) => write!(f, "gait: {e}"),
+            Self::Scheduler(e) => write!(f, "scheduler: {e}"),
         }
     }
 }
@@ -134,5 +147,74 @@ fn run(mut cp: cortex_m::Peripherals) -> Result<(), Error> {
         }
     }
     hprintln!("instructions tick: {}", largest);
+    whole_loop(&servo, ipc)
+}
+
+/// Base ticks of the whole loop counted: 3 s of the paper's 100 Hz grid.
+const LOOP_TICKS: u64 = 300;
+
+/// The whole loop on the paper's scheduler (`SchedulerConfig::paper`, a
+/// fake clock stepped 10 ms a base tick): the tendon group (every base
+/// tick) turns the latest torques into tensions; the force group (every
+/// third) senses the hand, runs the gait's update, checks its set points
+/// and runs the fast tick. Prints the instructions per base tick (mean
+/// and largest) and per force-group tick.
+fn whole_loop(servo: &ForceServo, ipc: u32) -> Result<(), Error> {
+    let layout = StanfordJplHandLayout::default();
+    let input = HandInput::new(layout.nominal_joint_angles(), [[0.1, -0.2, 0.3]; 3]);
+    let pose = servo.sense(&input).map_err(Error::Servo)?;
+    let config = GaitConfig {
+        fingertip_radius_m: layout.dimensions.fingertip_radius,
+        ..GaitConfig::default()
+    };
+    let mut gait = Gait::new(config, &Senses::from_pose(&pose)).map_err(Error::Gait)?;
+    let tendons = FingerTendons::default();
+    let mut torques = [[0.0; 3]; 3];
+    let mut failures = 0u32;
+    let dt = SchedulerConfig::<2>::paper().base_period_ns as f32 * 3e-9;
+    let mut tasks = |release: &Release| match release.group {
+        TENDON_GROUP => {
+            for tau in &torques {
+                failures += u32::from(black_box(tendons.tensions(&(*tau).into())).is_err());
+            }
+        }
+        FORCE_GROUP => {
+            let ok = servo.sense(black_box(&input)).ok().and_then(|pose| {
+                let setpoints = gait.update(dt, &Senses::from_pose(&pose)).ok()?;
+                let checked = CheckedSetpoints::new(&setpoints).ok()?;
+                servo.tick_torques(&input, &checked, &mut torques).ok()
+            });
+            failures += u32::from(ok.is_none());
+        }
+        _ => {}
+    };
+    let clock = ManualClock::new(0);
+    let mut scheduler =
+        Scheduler::new(SchedulerConfig::paper(), &clock, 0).map_err(Error::Scheduler)?;
+    let (mut total, mut largest, mut largest_force) = (0, 0, 0);
+    for k in 0..LOOP_TICKS {
+        let now = k * SchedulerConfig::<2>::paper().base_period_ns;
+        clock.set_ns(now);
+        let force_due = k % 3 == 0;
+        let (c, _) = count::counts(|| scheduler.tick(black_box(now), &mut tasks));
+        let n = c * ipc;
+        total += n;
+        largest = largest.max(n);
+        if force_due {
+            largest_force = largest_force.max(n);
+        }
+    }
+    hprintln!(
+        "loop: {} base ticks, {} task failures, gait phase {:?}",
+        LOOP_TICKS,
+        failures,
+        gait.status().phase
+    );
+    hprintln!("instructions base tick mean: {}", total / LOOP_TICKS as u32);
+    hprintln!("instructions base tick largest: {}", largest);
+    hprintln!(
+        "instructions base tick with the force group largest: {}",
+        largest_force
+    );
     Ok(())
 }
