@@ -12,13 +12,14 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 # Instructions for one three-finger servo tick with new set points, the
-# largest over the golden cases (README.md): 2,200-2,238 measured,
-# depending on how LTO lays out the binary. The checked ForceServo::tick
-# takes about 9,700, so a slide back to it fails here.
-TICK_BUDGET=2250
+# largest over the golden cases (README.md): 2,175 measured; a change
+# elsewhere in the binary moves it by up to about 40 through LTO's
+# layout, hence the margin. The checked ForceServo::tick takes about
+# 9,900, so a slide back to it fails here.
+TICK_BUDGET=2200
 # The largest base tick of the whole loop (the scheduler, the tendon
 # group, and the force group's sensing, gait update, checks and tick):
-# 21,080 measured.
+# 21,040 measured.
 BASE_TICK_BUDGET=22000
 TOLERANCE=1e-5
 

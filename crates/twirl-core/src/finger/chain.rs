@@ -206,8 +206,14 @@ impl FingerChain {
     /// (rad/s).
     #[inline(always)]
     pub fn tip_velocity(&self, posture: &ChainPosture, q_dot: &[f32; 3]) -> Vector3<f32> {
+        self.in_world(&self.tip_velocity_in_base(posture, q_dot))
+    }
+
+    /// [`Self::tip_velocity`] in the finger's base frame, `R_0^T J q'`.
+    #[inline(always)]
+    pub fn tip_velocity_in_base(&self, posture: &ChainPosture, q_dot: &[f32; 3]) -> Vector3<f32> {
         let [w1, w2, w3] = *q_dot;
-        let base = match posture.local {
+        match posture.local {
             Local::StanfordJpl {
                 s1,
                 c1,
@@ -229,15 +235,20 @@ impl FingerChain {
                 let y = d[0][1] * w1 + d[1][1] * w2 + d[2][1] * w3;
                 Vector3::new(-y, x, 0.0)
             }
-        };
-        self.in_world(&base)
+        }
     }
 
     /// Eq. 20 at this posture: `tau = J^T F` (N m) for a world force `F`
     /// (N), unchecked.
     #[inline(always)]
     pub fn joint_torques(&self, posture: &ChainPosture, force: &Vector3<f32>) -> Vector3<f32> {
-        let g = self.to_base(force);
+        self.joint_torques_in_base(posture, &self.to_base(force))
+    }
+
+    /// [`Self::joint_torques`] for a force `g` given in the finger's base
+    /// frame, `R_0^T F`.
+    #[inline(always)]
+    pub fn joint_torques_in_base(&self, posture: &ChainPosture, g: &Vector3<f32>) -> Vector3<f32> {
         match posture.local {
             Local::StanfordJpl {
                 s1,
@@ -322,7 +333,7 @@ impl FingerChain {
 
     /// A base-frame vector in the world, `R_0 v`.
     #[inline(always)]
-    fn in_world(&self, v: &Vector3<f32>) -> Vector3<f32> {
+    pub fn in_world(&self, v: &Vector3<f32>) -> Vector3<f32> {
         rotate(&self.base_rotation, v)
     }
 }

@@ -97,10 +97,12 @@ impl ForceServo {
             chains[2].posture(&q[2]),
         ];
         let tips = [postures[0].tip, postures[1].tip, postures[2].tip];
+        // In each finger's base frame: eq 19's damping and eq 20 are
+        // formed there, and only a fingertip origin's velocity turns.
         let velocities = [
-            chains[0].tip_velocity(&postures[0], &q_dot[0]),
-            chains[1].tip_velocity(&postures[1], &q_dot[1]),
-            chains[2].tip_velocity(&postures[2], &q_dot[2]),
+            chains[0].tip_velocity_in_base(&postures[0], &q_dot[0]),
+            chains[1].tip_velocity_in_base(&postures[1], &q_dot[1]),
+            chains[2].tip_velocity_in_base(&postures[2], &q_dot[2]),
         ];
         let fingertips = Fingertips {
             tips: &tips,
@@ -139,11 +141,17 @@ impl ForceServo {
         };
         let mut velocity = *fingertips.velocities.get(f)?;
         if s.damping_reference == DampingReference::Origin {
-            velocity -= match s.origin {
-                Origin::World(_) => Vector3::zeros(),
-                Origin::Fingertip(j) => *fingertips.velocities.get(j)?,
-                Origin::ObjectCentre => input.object.as_ref()?.velocity,
+            let origin_velocity = match s.origin {
+                Origin::World(_) => None,
+                Origin::Fingertip(j) => {
+                    let other = self.chains.as_ref()?.get(j)?;
+                    Some(other.in_world(fingertips.velocities.get(j)?))
+                }
+                Origin::ObjectCentre => Some(input.object.as_ref()?.velocity),
             };
+            if let Some(v) = origin_velocity {
+                velocity -= chain.to_base(&v);
+            }
         }
         let mut r = origin - posture.tip;
         let rotated = *setpoints.rotated.get(f)?;
@@ -152,19 +160,20 @@ impl ForceServo {
             r = rotate(turn, &r);
         }
         let theta_o = *setpoints.theta_o.get(f)?;
-        // Eq 19 as K_s F - k_v v in the frame's axes, turned back: the
-        // damping term turns back to k_v v, so v never turns.
+        // Eq 19 as K_s F - k_v v: K_s F turned back from the frame's axes
+        // and into the finger's base frame, where v is (turned to the
+        // frame and back, k_v v is k_v v).
         let mut force = spherical_force_unchecked(&r, &s.spherical, theta_o)?;
         if rotated {
             force = rotate_back(turn, &force);
         }
-        force -= velocity * s.spherical.damping;
+        let mut force = chain.to_base(&force) - velocity * s.spherical.damping;
         let max_force = self.config().max_force_n;
         let n2 = force.norm_squared();
         if n2 > max_force * max_force {
             force *= max_force / twirl_fpu::sqrt(n2);
         }
-        let mut tau = chain.joint_torques(posture, &force);
+        let mut tau = chain.joint_torques_in_base(posture, &force);
         if let Some(hold) = &s.distal {
             tau += chain.distal_hold_torques(
                 posture,
@@ -178,8 +187,8 @@ impl ForceServo {
     }
 }
 
-/// Every fingertip and its velocity, world: where a finger's origin may
-/// sit.
+/// Every fingertip (world) and its velocity (in its finger's base frame):
+/// where a finger's origin may sit.
 struct Fingertips<'a> {
     tips: &'a [Vector3<f32>; 3],
     velocities: &'a [Vector3<f32>; 3],
