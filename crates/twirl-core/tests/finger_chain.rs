@@ -59,6 +59,16 @@ proptest! {
         same_as_generic(&g, &q, &qd, &f)?;
     }
 
+    /// The default Stanford/JPL hand, whose base rotations take the
+    /// chain's four-product form (pad normal horizontal).
+    #[test]
+    fn default_hand_closed_form_is_the_chain(
+        finger in 0..3usize, q in joint_angles(),
+        qd in vector3(-3.0..3.0), f in vector3(-5.0..5.0),
+    ) {
+        same_as_generic(&HandGeometry::default().fingers[finger], &q, &qd, &f)?;
+    }
+
     /// A finger laid out otherwise keeps the generic chain.
     #[test]
     fn other_layouts_have_no_closed_form(g in finger_geometry()) {

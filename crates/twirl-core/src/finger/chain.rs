@@ -34,8 +34,62 @@ use crate::trig::sin_cos_bounded;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FingerChain {
     base_position: Vector3<f32>,
-    base_rotation: Matrix3<f32>,
+    base_rotation: BaseRotation,
     form: Form,
+}
+
+/// `R_0`, kept in the form that costs least to apply.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum BaseRotation {
+    /// Any rotation.
+    General(Matrix3<f32>),
+    /// The Stanford/JPL layout's ([`crate::finger::StanfordJplHandLayout`]):
+    /// base x along world -z (the distal link hanging down at the nominal
+    /// posture), base z along a horizontal `-n = (-n_x, -n_y, 0)`, so
+    /// `R_0` has the columns `(0, 0, -1)`, `(n_y, -n_x, 0)` and
+    /// `(-n_x, -n_y, 0)`: four products a turn instead of nine.
+    PadHorizontal { nx: f32, ny: f32 },
+}
+
+impl BaseRotation {
+    /// The cheapest form that is `m` exactly.
+    fn of(m: &Matrix3<f32>) -> Self {
+        let (nx, ny) = (-m.m13, -m.m23);
+        let pad_horizontal = m.m11 == 0.0
+            && m.m21 == 0.0
+            && m.m31 == -1.0
+            && m.m12 == ny
+            && m.m22 == -nx
+            && m.m32 == 0.0
+            && m.m33 == 0.0;
+        if pad_horizontal {
+            Self::PadHorizontal { nx, ny }
+        } else {
+            Self::General(*m)
+        }
+    }
+
+    /// `R_0 v`.
+    #[inline(always)]
+    fn apply(&self, v: &Vector3<f32>) -> Vector3<f32> {
+        match *self {
+            Self::General(m) => rotate(&m, v),
+            Self::PadHorizontal { nx, ny } => {
+                Vector3::new(ny * v.y - nx * v.z, -(nx * v.y + ny * v.z), -v.x)
+            }
+        }
+    }
+
+    /// `R_0^T v`.
+    #[inline(always)]
+    fn apply_inverse(&self, v: &Vector3<f32>) -> Vector3<f32> {
+        match *self {
+            Self::General(m) => rotate_back(&m, v),
+            Self::PadHorizontal { nx, ny } => {
+                Vector3::new(-v.z, ny * v.x - nx * v.y, -(nx * v.x + ny * v.y))
+            }
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,7 +161,7 @@ impl FingerChain {
         };
         Some(Self {
             base_position: finger.base_position,
-            base_rotation: *finger.base_rotation.matrix(),
+            base_rotation: BaseRotation::of(finger.base_rotation.matrix()),
             form,
         })
     }
@@ -328,13 +382,13 @@ impl FingerChain {
     /// A world vector in the finger's base frame, `R_0^T v`.
     #[inline(always)]
     pub fn to_base(&self, v: &Vector3<f32>) -> Vector3<f32> {
-        rotate_back(&self.base_rotation, v)
+        self.base_rotation.apply_inverse(v)
     }
 
     /// A base-frame vector in the world, `R_0 v`.
     #[inline(always)]
     pub fn in_world(&self, v: &Vector3<f32>) -> Vector3<f32> {
-        rotate(&self.base_rotation, v)
+        self.base_rotation.apply(v)
     }
 }
 
@@ -357,4 +411,31 @@ pub fn rotate_back(m: &Matrix3<f32>, v: &Vector3<f32>) -> Vector3<f32> {
         m.m12 * v.x + m.m22 * v.y + m.m32 * v.z,
         m.m13 * v.x + m.m23 * v.y + m.m33 * v.z,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::finger::HandGeometry;
+
+    /// The default hand's base rotations take the four-product form, and
+    /// it turns vectors as the matrix does, to rounding; a rotation of
+    /// another shape keeps the matrix.
+    #[test]
+    fn pad_horizontal_form_is_the_matrix() {
+        for finger in &HandGeometry::default().fingers {
+            let m = finger.base_rotation.matrix();
+            let form = BaseRotation::of(m);
+            assert!(matches!(form, BaseRotation::PadHorizontal { .. }), "{m}");
+            for v in [Vector3::new(1.0, -2.0, 0.5), Vector3::new(-0.3, 0.04, 7.0)] {
+                assert!((form.apply(&v) - m * v).amax() < 1e-6);
+                assert!((form.apply_inverse(&v) - m.tr_mul(&v)).amax() < 1e-6);
+            }
+        }
+        let turned = nalgebra::Rotation3::from_euler_angles(0.1, 0.2, 0.3);
+        assert!(matches!(
+            BaseRotation::of(turned.matrix()),
+            BaseRotation::General(_)
+        ));
+    }
 }
