@@ -132,7 +132,21 @@ pub fn atan2(y: f32, x: f32) -> f32 {
 /// libm gives -0 or -pi (the same angle).
 #[inline(always)]
 pub(crate) fn atan2_finite(y: f32, x: f32) -> f32 {
-    let (ax, ay) = (x.abs(), y.abs());
+    let a = angle_of_upper(y.abs(), x);
+    if y < 0.0 { -a } else { a }
+}
+
+/// [`atan2_finite`] for `y >= +0` (the upper half plane, where the result
+/// is in [0, pi]): the polar angle's case, which needs no final sign.
+#[inline(always)]
+pub(crate) fn atan2_upper(y: f32, x: f32) -> f32 {
+    angle_of_upper(y, x)
+}
+
+/// The angle of `(x, ay)` for `ay >= +0`, in [0, pi].
+#[inline(always)]
+fn angle_of_upper(ay: f32, x: f32) -> f32 {
+    let ax = x.abs();
     let steep = ay > ax;
     let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
     let t = num / den;
@@ -162,8 +176,7 @@ pub(crate) fn atan2_finite(y: f32, x: f32) -> f32 {
         n = 4.0 - n;
         atan_t = -atan_t;
     }
-    let a = n * PIO4_HI + (atan_t + n * PIO4_LO);
-    if y < 0.0 { -a } else { a }
+    n * PIO4_HI + (atan_t + n * PIO4_LO)
 }
 
 /// Cephes `sinf` polynomial, for |y| <= pi/4 (a little beyond is harmless).

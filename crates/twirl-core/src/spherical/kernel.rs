@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use super::{MIN_RADIUS_M, POLE_SIN_PHI, SphericalSetpoint};
-use crate::trig::atan2_finite;
+use crate::trig::{atan2_finite, atan2_upper};
 
 /// 2 pi in two parts: the f32 rounding and the rest (their sum is within
 /// 7.2e-15 of 2 pi). `d - TAU_HI` is exact for d in [pi, 2 pi] (Sterbenz),
@@ -51,7 +51,8 @@ pub fn spherical_force_unchecked(
         return None;
     }
     let theta = atan2_finite(ry, rx);
-    let phi = atan2_finite(r_xy, rz);
+    // r_xy >= +0 (a square root of a sum of squares).
+    let phi = atan2_upper(r_xy, rz);
     let mut d_theta = theta - theta_o;
     if d_theta > core::f32::consts::PI {
         d_theta = (d_theta - TAU_HI) - TAU_LO;
