@@ -76,7 +76,7 @@ const ROUNDER: f32 = 12_582_912.0;
 /// The same reduction and polynomials as [`sin_cos`], and the same value,
 /// but for two cases where both are as accurate: the sine of -0 is +0, and
 /// where `x 2/pi` falls halfway between integers it rounds to even (by
-/// adding [`ROUNDER`], three instructions against eight), not away from
+/// adding `ROUNDER`, three instructions against eight), not away from
 /// zero. Outside the range the result is wrong, and for NaN or infinite `x`
 /// it is NaN.
 #[inline(always)]
