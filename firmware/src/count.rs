@@ -2,7 +2,7 @@
 //!
 //! Under QEMU with `-icount shift=0` every guest instruction takes 1 ns of
 //! virtual time and SysTick, clocked from the core, advances once per 40
-//! instructions (FACTS.md; [`calibrate`] measures it each run). Counts are
+//! instructions ([`calibrate`] measures it each run). Counts are
 //! the same run after run. DWT CYCCNT reads 0 under QEMU, so SysTick it is.
 
 use cortex_m::peripheral::SYST;
@@ -54,4 +54,15 @@ pub fn per_call(ipc: u32, n: u32, body: impl Fn(u32), baseline: impl Fn(u32)) ->
     let (with, ()) = counts(|| (0..n).for_each(&body));
     let (without, ()) = counts(|| (0..n).for_each(&baseline));
     (with.saturating_sub(without) * ipc + n / 2) / n
+}
+
+/// Instructions per call of `f` over `n` calls, rounded: the loop's own
+/// few instructions included, on the safe side.
+pub fn repeated<T>(ipc: u32, n: u32, mut f: impl FnMut() -> T) -> u32 {
+    let (c, ()) = counts(|| {
+        for _ in 0..n {
+            core::hint::black_box(f());
+        }
+    });
+    (c * ipc + n / 2) / n
 }

@@ -1,13 +1,15 @@
-//! The servo's cost on a Cortex-M4F, measured under QEMU (mps2-an386).
+//! The servo's cost and results on a Cortex-M4F, measured under QEMU
+//! (mps2-an386).
 //!
-//! RTIC-style: `init` builds the resources once (the servo for the hand,
-//! joint states, set points); the tick, `twirl_servo`'s
-//! `ForceServo::tick`, is then a task that reads them and returns joint
-//! torques. Prints, by semihosting, the instruction counts of
-//! `sin_cos` (ours and libm's), of the tick's parts and of one three-finger
-//! tick, and the tick's torques with fixed decimals, then exits. `run.sh`
-//! compares the torques with `expected.txt` and the tick's count with its
-//! budget.
+//! Reads the golden cases (`golden.txt`, written by the host's
+//! tests/servo_golden.rs), runs one servo tick on each (`tick::tick`: the
+//! set points checked as they enter, then `ForceServo::tick_torques`) and
+//! prints, by semihosting, each case's torques with fixed decimals or its
+//! error, the instructions it took, and the largest count over the cases.
+//! `run.sh` compares the torques with the file's f64 ones, the errors
+//! with the file's word for word, and the largest count with its budget.
+//! It also prints the cost of `sin_cos` (ours and libm's) and of the
+//! checked `ForceServo::tick` on the first case, for comparison.
 
 #![no_std]
 #![no_main]
@@ -16,21 +18,33 @@ use core::hint::black_box;
 
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use nalgebra::Vector3;
 use panic_halt as _;
-use twirl_core::spherical::{SphericalFrame, spherical_force};
-use twirl_servo::force_servo::{ForceServoSetupError, ServoError};
+use twirl_core::finger::{HandGeometry, StanfordJplHandLayout};
+use twirl_servo::force_servo::{
+    CheckedSetpoints, ForceServo, ForceServoSetupError, HandInput, ServoConfig, ServoError,
+};
+use twirl_servo::gait::{Gait, GaitConfig, GaitError, Senses};
+use twirl_servo::scheduler::{
+    FORCE_GROUP, ManualClock, Release, Scheduler, SchedulerConfig, SchedulerError, TENDON_GROUP,
+};
+use twirl_servo::tendon::FingerTendons;
 
 mod count;
-mod inputs;
+mod golden;
 mod tick;
+
+/// The cases, inputs and expected results (the harness reads the inputs).
+const GOLDEN: &str = include_str!("../golden.txt");
+
+/// How often each case's tick runs for its count.
+const REPEATS: u32 = 50;
 
 #[entry]
 fn main() -> ! {
     let code = match cortex_m::Peripherals::take().map(run) {
         Some(Ok(())) => debug::EXIT_SUCCESS,
         Some(Err(e)) => {
-            hprintln!("error: {}", e);
+            hprintln!("error: harness: {}", e);
             debug::EXIT_FAILURE
         }
         None => debug::EXIT_FAILURE,
@@ -41,19 +55,23 @@ fn main() -> ! {
     }
 }
 
-/// What can stop the harness (nothing, for the fixed inputs).
+/// What can stop the harness.
 enum Error {
     Setup(ForceServoSetupError),
+    Golden(golden::ParseError),
     Servo(ServoError),
-    Kinematics(twirl_core::finger::KinematicsError),
+    Gait(GaitError),
+    Scheduler(SchedulerError),
 }
 
 impl core::fmt::Display for Error {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             Self::Setup(e) => write!(f, "servo setup: {e}"),
-            Self::Servo(e) => write!(f, "servo tick: {e}"),
-            Self::Kinematics(e) => write!(f, "kinematics: {e}"),
+            Self::Golden(e) => write!(f, "golden.txt line {} does not read", e.line),
+            Self::Servo(e) => write!(f, "servo: {e}"),
+            Self::Gait(e) => write!(f, "gait: {e}"),
+            Self::Scheduler(e) => write!(f, "scheduler: {e}"),
         }
     }
 }
@@ -87,28 +105,116 @@ fn run(mut cp: cortex_m::Peripherals) -> Result<(), Error> {
     hprintln!("instructions sin_cos twirl: {}", ours);
     hprintln!("instructions sin_cos libm: {}", libm);
 
-    let res = tick::init().map_err(Error::Setup)?;
-    let finger = &res.servo.hand().fingers[1];
-    let q = black_box(res.input.joint_angles[1]);
-    let (fk, kin) = count::counts(|| black_box(finger.kinematics(&q)));
-    hprintln!("instructions finger kinematics: {}", fk * ipc);
-    let kin = kin.map_err(Error::Kinematics)?;
-    let frame = SphericalFrame::at(black_box(Vector3::new(0.0, -0.025, 0.0)));
-    let velocity = black_box(Vector3::new(0.01, 0.0, 0.0));
-    let (sph, _) = count::counts(|| {
-        black_box(spherical_force(
-            &kin.tip,
-            &velocity,
-            &frame,
-            &res.setpoints[1].spherical,
-        ))
-    });
-    hprintln!("instructions spherical_force: {}", sph * ipc);
-
-    let (t, torques) = count::counts(|| black_box(tick::tick(black_box(&res))));
-    hprintln!("instructions tick: {}", t * ipc);
-    for (i, tau) in torques.map_err(Error::Servo)?.iter().enumerate() {
-        hprintln!("torque {}: {:.9} {:.9} {:.9}", i, tau.x, tau.y, tau.z);
+    let servo =
+        ForceServo::new(HandGeometry::default(), ServoConfig::default()).map_err(Error::Setup)?;
+    let mut largest = 0;
+    for case in golden::cases(GOLDEN) {
+        let case = case.map_err(Error::Golden)?;
+        hprintln!("case {} {}", case.number, case.label);
+        let mut torques = [[0.0; 3]; 3];
+        let result = tick::tick(&servo, &case.input, &case.setpoints, &mut torques);
+        match result {
+            Ok(()) => {
+                for (i, tau) in torques.iter().enumerate() {
+                    hprintln!("torque {}: {:.9} {:.9} {:.9}", i, tau[0], tau[1], tau[2]);
+                }
+                // The same tick REPEATS times: SysTick's 40-instruction
+                // step divided down to one instruction.
+                let whole = count::repeated(ipc, REPEATS, || {
+                    black_box(tick::tick(
+                        &servo,
+                        black_box(&case.input),
+                        black_box(&case.setpoints),
+                        &mut torques,
+                    ))
+                });
+                let checks = count::repeated(ipc, REPEATS, || {
+                    black_box(tick::check(black_box(&case.setpoints)))
+                });
+                hprintln!("instructions case {}: {}", case.number, whole);
+                hprintln!(
+                    "instructions case {} set point checks: {}",
+                    case.number,
+                    checks
+                );
+                largest = largest.max(whole);
+            }
+            Err(e) => hprintln!("error: {}", e),
+        }
+        if case.number == 0 {
+            let (c, _) = count::counts(|| black_box(servo.tick(&case.input, &case.setpoints)));
+            hprintln!("instructions ForceServo::tick: {}", c * ipc);
+        }
     }
+    hprintln!("instructions tick: {}", largest);
+    whole_loop(&servo, ipc)
+}
+
+/// Base ticks of the whole loop counted: 3 s of the paper's 100 Hz grid.
+const LOOP_TICKS: u64 = 300;
+
+/// The whole loop on the paper's scheduler (`SchedulerConfig::paper`, a
+/// fake clock stepped 10 ms a base tick): the tendon group (every base
+/// tick) turns the latest torques into tensions; the force group (every
+/// third) senses the hand, runs the gait's update, checks its set points
+/// and runs the fast tick. Prints the instructions per base tick (mean
+/// and largest) and per force-group tick.
+fn whole_loop(servo: &ForceServo, ipc: u32) -> Result<(), Error> {
+    let layout = StanfordJplHandLayout::default();
+    let input = HandInput::new(layout.nominal_joint_angles(), [[0.1, -0.2, 0.3]; 3]);
+    let pose = servo.sense(&input).map_err(Error::Servo)?;
+    let config = GaitConfig {
+        fingertip_radius_m: layout.dimensions.fingertip_radius,
+        ..GaitConfig::default()
+    };
+    let mut gait = Gait::new(config, &Senses::from_pose(&pose)).map_err(Error::Gait)?;
+    let tendons = FingerTendons::default();
+    let mut torques = [[0.0; 3]; 3];
+    let mut failures = 0u32;
+    let dt = SchedulerConfig::<2>::paper().base_period_ns as f32 * 3e-9;
+    let mut tasks = |release: &Release| match release.group {
+        TENDON_GROUP => {
+            for tau in &torques {
+                failures += u32::from(black_box(tendons.tensions(&(*tau).into())).is_err());
+            }
+        }
+        FORCE_GROUP => {
+            let ok = servo.sense(black_box(&input)).ok().and_then(|pose| {
+                let setpoints = gait.update(dt, &Senses::from_pose(&pose)).ok()?;
+                let checked = CheckedSetpoints::new(&setpoints).ok()?;
+                servo.tick_torques(&input, &checked, &mut torques).ok()
+            });
+            failures += u32::from(ok.is_none());
+        }
+        _ => {}
+    };
+    let clock = ManualClock::new(0);
+    let mut scheduler =
+        Scheduler::new(SchedulerConfig::paper(), &clock, 0).map_err(Error::Scheduler)?;
+    let (mut total, mut largest, mut largest_force) = (0, 0, 0);
+    for k in 0..LOOP_TICKS {
+        let now = k * SchedulerConfig::<2>::paper().base_period_ns;
+        clock.set_ns(now);
+        let force_due = k % 3 == 0;
+        let (c, _) = count::counts(|| scheduler.tick(black_box(now), &mut tasks));
+        let n = c * ipc;
+        total += n;
+        largest = largest.max(n);
+        if force_due {
+            largest_force = largest_force.max(n);
+        }
+    }
+    hprintln!(
+        "loop: {} base ticks, {} task failures, gait phase {:?}",
+        LOOP_TICKS,
+        failures,
+        gait.status().phase
+    );
+    hprintln!("instructions base tick mean: {}", total / LOOP_TICKS as u32);
+    hprintln!("instructions base tick largest: {}", largest);
+    hprintln!(
+        "instructions base tick with the force group largest: {}",
+        largest_force
+    );
     Ok(())
 }
