@@ -1,6 +1,6 @@
-//! A log read back by an independent reader: the Python `mcap` package, through
-//! tests/read_mcap.py. Skipped, with a note, where python3 or the package is missing
-//! (install it with `python3 -m pip install mcap`).
+//! A log read back by an independent reader: the Python `mcap` package and its protobuf
+//! decoder, through tests/read_mcap.py. Skipped, with a note, where python3 or the
+//! packages are missing (`python3 -m pip install mcap mcap-protobuf-support`).
 
 mod support;
 
@@ -16,13 +16,13 @@ fn script() -> PathBuf {
 
 fn python_with_mcap() -> bool {
     let found = Command::new("python3")
-        .args(["-c", "import mcap.stream_reader"])
+        .args(["-c", "import mcap.stream_reader, mcap_protobuf.decoder"])
         .output()
         .is_ok_and(|o| o.status.success());
     if !found {
         eprintln!(
-            "note: skipping the independent MCAP reader: python3 with the mcap package is \
-             missing (python3 -m pip install mcap)"
+            "note: skipping the independent MCAP reader: python3 with the mcap packages is \
+             missing (python3 -m pip install mcap mcap-protobuf-support)"
         );
     }
     found

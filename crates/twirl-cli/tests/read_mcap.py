@@ -1,16 +1,18 @@
 #!/usr/bin/env python3
-"""An independent reader of a twirl log, on the Python `mcap` package (pip install mcap).
+"""An independent reader of a twirl log, on the Python `mcap` package and its protobuf
+decoder (pip install mcap mcap-protobuf-support).
 
 Checks, failing with a message and exit code 1:
 - every CRC: chunk CRCs and the data section CRC (the reader validates them), and the
   summary section CRC (recomputed here from the footer);
 - the schema names of the channels, and the channel list;
+- that every message of every channel decodes with its channel's protobuf schema;
 - that log times never go back, in file order;
 - that the bar's rotation about z from /bar/pose, unwrapped, matches the summary's
   rotation_deg to within --tolerance-deg (1 degree).
 
 Usage: read_mcap.py FILE [--tolerance-deg 1.0]
-Exit code 2 if the mcap package is missing.
+Exit code 2 if the mcap or mcap-protobuf-support package is missing.
 """
 
 import argparse
@@ -23,8 +25,12 @@ import zlib
 try:
     from mcap.records import Channel, Footer, Message, Metadata, Schema
     from mcap.stream_reader import StreamReader
+    from mcap_protobuf.decoder import DecoderFactory
 except ImportError:
-    print("the Python mcap package is missing: pip install mcap", file=sys.stderr)
+    print(
+        "the Python mcap packages are missing: pip install mcap mcap-protobuf-support",
+        file=sys.stderr,
+    )
     sys.exit(2)
 
 EXPECTED_SCHEMAS = {
@@ -64,7 +70,7 @@ def check_summary_crc(data):
 
 def twist_about_z_deg(orientation):
     """Rotation about z of a quaternion (its twist in a swing-twist split), degrees."""
-    return math.degrees(2.0 * math.atan2(orientation["z"], orientation["w"]))
+    return math.degrees(2.0 * math.atan2(orientation.z, orientation.w))
 
 
 def unwrapped_rotation_deg(angles):
@@ -83,6 +89,7 @@ def read(path):
     yaw_deg = []
     last_time = None
     counts = {}
+    decoders = DecoderFactory()
     saw_footer = False
     with open(path, "rb") as f:
         # validate_crcs: chunk CRCs and the data section CRC.
@@ -103,11 +110,21 @@ def read(path):
                 last_time = record.log_time
                 channel = channels[record.channel_id]
                 counts[channel.topic] = counts.get(channel.topic, 0) + 1
+                decode = decoders.decoder_for(
+                    channel.message_encoding, schemas.get(channel.schema_id)
+                )
+                if decode is None:
+                    raise CheckFailed(f"{channel.topic} is not protobuf with a protobuf schema")
+                message = decode(record.data)
                 if channel.topic == "/bar/pose":
-                    pose = json.loads(record.data)
-                    if pose.get("frame_id") != "world":
-                        raise CheckFailed(f"/bar/pose frame_id is {pose.get('frame_id')!r}")
-                    yaw_deg.append(twist_about_z_deg(pose["pose"]["orientation"]))
+                    if message.frame_id != "world":
+                        raise CheckFailed(f"/bar/pose frame_id is {message.frame_id!r}")
+                    stamp = message.timestamp.seconds * 1_000_000_000 + message.timestamp.nanos
+                    if stamp != record.log_time:
+                        raise CheckFailed(
+                            f"/bar/pose timestamp {stamp} ns is not its log time {record.log_time}"
+                        )
+                    yaw_deg.append(twist_about_z_deg(message.pose.orientation))
     if not saw_footer:
         raise CheckFailed("the file has no footer: it was not finished")
     check_summary_crc(data)
@@ -127,8 +144,8 @@ def main():
         if topics != expected:
             raise CheckFailed(f"channels {sorted(topics.items())}, expected {sorted(expected.items())}")
         for c in channels.values():
-            if c.message_encoding != "json" or schemas[c.schema_id].encoding != "jsonschema":
-                raise CheckFailed(f"{c.topic} is not JSON with a JSON Schema")
+            if c.message_encoding != "protobuf" or schemas[c.schema_id].encoding != "protobuf":
+                raise CheckFailed(f"{c.topic} is not protobuf with a protobuf schema")
         if "twirl" not in metadata or "version" not in metadata["twirl"]:
             raise CheckFailed("no 'twirl' metadata record with the version")
         json.loads(metadata["twirl"]["config"])

@@ -30,6 +30,9 @@ pub struct BarFrame {
     pub cross_section_m: Vec<[f64; 2]>,
     /// Length of the prism along its local z axis, m.
     pub length_m: f64,
+    /// Rotation about the bar's axis since the start of the run, unwrapped (the run's own
+    /// measure, the one its summary reports), rad.
+    pub rotation_rad: f64,
 }
 
 impl Default for BarFrame {
@@ -39,6 +42,7 @@ impl Default for BarFrame {
             orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
             cross_section_m: Vec::new(),
             length_m: 0.0,
+            rotation_rad: 0.0,
         }
     }
 }

@@ -75,6 +75,8 @@ pub struct ChannelInfo {
     pub topic: String,
     /// Schema name, `None` for a channel without a schema.
     pub schema_name: Option<String>,
+    /// Message encoding (`protobuf`; logs before twirl wrote protobuf have `json`).
+    pub message_encoding: String,
     /// Messages on the channel.
     pub messages: u64,
 }
@@ -157,6 +159,7 @@ pub fn read_info(path: &Path) -> Result<LogInfo, InfoError> {
                     ChannelInfo {
                         topic: c.topic,
                         schema_name: None,
+                        message_encoding: c.message_encoding,
                         messages: 0,
                     },
                 ));
@@ -217,31 +220,28 @@ impl fmt::Display for LogInfo {
                 "warning: the file ends early ({damage}); counted what could be read"
             )?;
         }
-        let topic_width = self
-            .channels
-            .iter()
-            .map(|c| c.topic.len())
-            .max()
-            .unwrap_or(0)
-            .max(5);
-        let schema_width = self
-            .channels
-            .iter()
-            .map(|c| c.schema_name.as_deref().map_or(1, str::len))
-            .max()
-            .unwrap_or(0)
-            .max(6);
+        // Each column as wide as its heading or its widest entry.
+        let width = |heading: &str, entry: fn(&ChannelInfo) -> usize| {
+            self.channels
+                .iter()
+                .map(entry)
+                .fold(heading.len(), usize::max)
+        };
+        let topic_width = width("topic", |c| c.topic.len());
+        let schema_width = width("schema", |c| c.schema_name.as_deref().map_or(1, str::len));
+        let encoding_width = width("encoding", |c| c.message_encoding.len());
         writeln!(
             f,
-            "  {:topic_width$}  {:schema_width$}  messages",
-            "topic", "schema"
+            "  {:topic_width$}  {:schema_width$}  {:encoding_width$}  messages",
+            "topic", "schema", "encoding"
         )?;
         for c in &self.channels {
             writeln!(
                 f,
-                "  {:topic_width$}  {:schema_width$}  {:>8}",
+                "  {:topic_width$}  {:schema_width$}  {:encoding_width$}  {:>8}",
                 c.topic,
                 c.schema_name.as_deref().unwrap_or("-"),
+                c.message_encoding,
                 c.messages
             )?;
         }
@@ -277,7 +277,8 @@ mod tests {
         let expected: Vec<&str> = CHANNELS.iter().map(|c| c.topic).collect();
         assert_eq!(topics, expected);
         for (channel, spec) in info.channels.iter().zip(&CHANNELS) {
-            assert_eq!(channel.schema_name.as_deref(), Some(spec.schema_name));
+            assert_eq!(channel.schema_name, Some(spec.schema_name()));
+            assert_eq!(channel.message_encoding, "protobuf");
             assert_eq!(channel.messages, 20);
         }
         assert_eq!(info.messages, 20 * CHANNELS.len() as u64);
@@ -299,6 +300,57 @@ mod tests {
         );
         assert!(text.contains("foxglove.SceneUpdate"), "{text}");
         assert!(text.contains("rotation_deg"), "{text}");
+    }
+
+    #[test]
+    fn a_log_of_json_messages_from_before_protobuf_still_reads() {
+        use std::collections::BTreeMap;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("json.mcap");
+        let mut mcap = mcap::Writer::new(std::io::BufWriter::new(
+            std::fs::File::create(&path).unwrap(),
+        ))
+        .unwrap();
+        let metadata = |name: &str, key: &str, value: &str| mcap::records::Metadata {
+            name: name.to_owned(),
+            metadata: BTreeMap::from([(key.to_owned(), value.to_owned())]),
+        };
+        mcap.write_metadata(&metadata("twirl", "version", "0.1.0"))
+            .unwrap();
+        let schema = mcap
+            .add_schema(
+                "twirl.Contacts",
+                "jsonschema",
+                br#"{"type":"object","properties":{"fingers":{"type":"array"}}}"#,
+            )
+            .unwrap();
+        let channel = mcap
+            .add_channel(schema, "/contacts", "json", &BTreeMap::new())
+            .unwrap();
+        for (sequence, t) in [0_u64, 20_000_000].into_iter().enumerate() {
+            let header = mcap::records::MessageHeader {
+                channel_id: channel,
+                sequence: sequence as u32,
+                log_time: t,
+                publish_time: t,
+            };
+            mcap.write_to_known_channel(&header, br#"{"fingers":[]}"#)
+                .unwrap();
+        }
+        mcap.write_metadata(&metadata("summary", "json", r#"{"rotation_deg":60.0}"#))
+            .unwrap();
+        mcap.finish().unwrap();
+        drop(mcap);
+        let info = read_info(&path).unwrap();
+        assert_eq!(info.channels.len(), 1);
+        let channel = &info.channels[0];
+        assert_eq!(channel.schema_name.as_deref(), Some("twirl.Contacts"));
+        assert_eq!(
+            (channel.message_encoding.as_str(), channel.messages),
+            ("json", 2)
+        );
+        assert_eq!(info.summary.as_ref().unwrap()["rotation_deg"], 60.0);
+        assert_eq!(info.duration_ns(), 20_000_000);
     }
 
     #[test]

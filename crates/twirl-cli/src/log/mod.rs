@@ -2,8 +2,9 @@
 //! plot what the paper plots.
 //!
 //! The simulator hands each kept step to [`LogWriter::write_frame`] as a [`LogFrame`], a
-//! plain snapshot of its own; [`Decimator`] picks the steps. Channels (JSON messages with
-//! JSON Schemas, log time = simulated time):
+//! plain snapshot of its own; [`Decimator`] picks the steps. Channels (protobuf messages
+//! with their schemas, log time = simulated time; the foxglove.* ones are the Foxglove
+//! SDK's own):
 //!
 //! | topic | schema | what |
 //! | --- | --- | --- |
@@ -12,10 +13,12 @@
 //! | `/bar/pose` | `foxglove.PoseInFrame` | the bar's ground-truth pose in `world` |
 //! | `/fingers/joints` | `twirl.FingerJoints` | joint angles, velocities, torques |
 //! | `/fingers/force` | `twirl.CommandedForce` | commanded force, spherical and Cartesian |
-//! | `/contacts` | `twirl.Contacts` | normal and tangential force, force and friction angles, slip |
+//! | `/contacts` | `twirl.Contacts` | normal and tangential force, force and friction angles, slip, the bar's rotation |
 //! | `/gait` | `twirl.Gait` | phase, each finger's operation, regrasps |
 //! | `/servo` | `twirl.ServoTiming` | execution time, jitter, overruns |
 //! | `/tendons` | `twirl.Tendons` | tensions, from the first frame that has them |
+//!
+//! A frame is encoded once, as an [`EncodedFrame`].
 //!
 //! ```
 //! use twirl_cli::log::{LogWriter, synthetic};
@@ -33,18 +36,19 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod absent;
 mod decimate;
-pub mod foxglove;
 mod frame;
 pub(crate) mod geometry;
 pub mod info;
 mod interrupt;
 pub mod plots;
 pub mod scene;
-mod schema;
+pub mod schema;
 pub mod synthetic;
 mod writer;
 
+pub use absent::OrWhyNot;
 pub use decimate::Decimator;
 pub use frame::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
@@ -52,8 +56,8 @@ pub use frame::{
 };
 pub use interrupt::{InterruptError, interrupt_flag};
 pub use writer::{
-    CHANNELS, CONFIG_METADATA, ChannelSpec, LogError, LogStats, LogWriter, MESSAGE_ENCODING,
-    SCHEMA_ENCODING, SUMMARY_METADATA, TENDONS_CHANNEL, TWIRL_VERSION,
+    CHANNELS, CONFIG_METADATA, ChannelSpec, EncodedFrame, LogError, LogStats, LogWriter,
+    MESSAGE_ENCODING, SCHEMA_ENCODING, SUMMARY_METADATA, TENDONS_CHANNEL, TWIRL_VERSION,
 };
 
 #[cfg(test)]

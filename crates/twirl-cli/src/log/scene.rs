@@ -11,13 +11,14 @@
 //!   cone exactly when the force is inside the friction cone;
 //! - `command N`: the commanded Cartesian force, an arrow ending at the fingertip's centre.
 
-use nalgebra::{UnitQuaternion, Vector3};
-
-use super::foxglove::{
-    ArrowPrimitive, Color, CylinderPrimitive, FrameTransform, FrameTransforms, LINE_LOOP,
-    LinePrimitive, Pose, PoseInFrame, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Time,
+use foxglove::messages::line_primitive::Type as LineType;
+use foxglove::messages::{
+    ArrowPrimitive, Color, CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive,
+    Point3, Pose, PoseInFrame, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp,
     TriangleListPrimitive,
 };
+use nalgebra::{UnitQuaternion, Vector3};
+
 use super::frame::{BarFrame, ContactFrame, FingerFrame, LogFrame};
 use super::geometry::{direction, orientation, rotation_onto, vector};
 
@@ -50,16 +51,55 @@ const SLIP_COLOR: Color = rgba(1.0, 0.55, 0.0, 1.0);
 const CONTACT_FORCE_COLOR: Color = rgba(0.95, 0.85, 0.1, 1.0);
 const CONE_COLOR: Color = rgba(0.3, 0.8, 1.0, 0.25);
 
+/// The timestamp `ns` nanoseconds after the start of the run (seconds saturate after 136
+/// years of simulated time).
+pub fn timestamp(ns: u64) -> Timestamp {
+    const NS_PER_S: u64 = 1_000_000_000;
+    let sec = u32::try_from(ns / NS_PER_S).unwrap_or(u32::MAX);
+    // The remainder is below 1e9, so it fits.
+    Timestamp::new(sec, (ns % NS_PER_S) as u32)
+}
+
+fn quaternion(q: UnitQuaternion<f64>) -> Quaternion {
+    let q = q.quaternion();
+    Quaternion {
+        x: q.i,
+        y: q.j,
+        z: q.k,
+        w: q.w,
+    }
+}
+
+fn vector3(v: Vector3<f64>) -> foxglove::messages::Vector3 {
+    foxglove::messages::Vector3 {
+        x: v.x,
+        y: v.y,
+        z: v.z,
+    }
+}
+
+fn point3(v: Vector3<f64>) -> Point3 {
+    Point3 {
+        x: v.x,
+        y: v.y,
+        z: v.z,
+    }
+}
+
 fn pose(position: Vector3<f64>, rotation: UnitQuaternion<f64>) -> Pose {
-    let q = rotation.quaternion();
     Pose {
-        position: position.into(),
-        orientation: Quaternion {
-            x: q.i,
-            y: q.j,
-            z: q.k,
-            w: q.w,
-        },
+        position: Some(vector3(position)),
+        orientation: Some(quaternion(rotation)),
+    }
+}
+
+/// An empty entity `id` in `frame_id`, living until replaced.
+fn entity(time_ns: u64, frame_id: &str, id: String) -> SceneEntity {
+    SceneEntity {
+        timestamp: Some(timestamp(time_ns)),
+        frame_id: frame_id.to_owned(),
+        id,
+        ..SceneEntity::default()
     }
 }
 
@@ -70,15 +110,15 @@ fn bar_pose(bar: &BarFrame) -> Pose {
 /// `/bar/pose`: the bar's ground-truth pose in the world.
 pub fn bar_pose_message(frame: &LogFrame) -> PoseInFrame {
     PoseInFrame {
-        timestamp: Time::from_ns(frame.time_ns),
+        timestamp: Some(timestamp(frame.time_ns)),
         frame_id: WORLD.to_owned(),
-        pose: bar_pose(&frame.bar),
+        pose: Some(bar_pose(&frame.bar)),
     }
 }
 
 /// `/tf`: world to bar, and world to each fingertip (`finger N tip`, world-aligned).
 pub fn transforms_message(frame: &LogFrame) -> FrameTransforms {
-    let timestamp = Time::from_ns(frame.time_ns);
+    let timestamp = Some(timestamp(frame.time_ns));
     let bar = bar_pose(&frame.bar);
     let mut transforms = vec![FrameTransform {
         timestamp,
@@ -96,8 +136,8 @@ pub fn transforms_message(frame: &LogFrame) -> FrameTransforms {
                 timestamp,
                 parent_frame_id: WORLD.to_owned(),
                 child_frame_id: format!("finger {} tip", i + 1),
-                translation: vector(finger.tip.position_m).into(),
-                rotation: Quaternion::IDENTITY,
+                translation: Some(vector3(vector(finger.tip.position_m))),
+                rotation: Some(quaternion(UnitQuaternion::identity())),
             }),
     );
     FrameTransforms { transforms }
@@ -118,13 +158,13 @@ pub fn scene_message(frame: &LogFrame) -> SceneUpdate {
 }
 
 fn bar_entity(time_ns: u64, bar: &BarFrame) -> SceneEntity {
-    let mut entity = SceneEntity::new(time_ns, WORLD, "bar".to_owned());
+    let mut entity = entity(time_ns, WORLD, "bar".to_owned());
     let half = if bar.length_m.is_finite() {
         bar.length_m / 2.0
     } else {
         0.0
     };
-    let corner = |v: &[f64; 2], z: f64| vector([v[0], v[1], z]).into();
+    let corner = |v: &[f64; 2], z: f64| point3(vector([v[0], v[1], z]));
     let section = &bar.cross_section_m;
     let mut points = Vec::new();
     for i in 1..section.len().saturating_sub(1) {
@@ -139,20 +179,20 @@ fn bar_entity(time_ns: u64, bar: &BarFrame) -> SceneEntity {
     }
     let pose = bar_pose(bar);
     entity.triangles.push(TriangleListPrimitive {
-        pose,
+        pose: Some(pose),
         points,
-        color: BAR_COLOR,
+        color: Some(BAR_COLOR),
         colors: Vec::new(),
         indices: Vec::new(),
     });
     for z in [-half, half] {
         entity.lines.push(LinePrimitive {
-            line_type: LINE_LOOP,
-            pose,
+            r#type: LineType::LineLoop.into(),
+            pose: Some(pose),
             thickness: 0.0005,
             scale_invariant: false,
             points: section.iter().map(|v| corner(v, z)).collect(),
-            color: OUTLINE_COLOR,
+            color: Some(OUTLINE_COLOR),
             colors: Vec::new(),
             indices: Vec::new(),
         });
@@ -166,9 +206,9 @@ fn finite_or_zero(x: f64) -> f64 {
 
 fn sphere(center: Vector3<f64>, diameter: f64, color: Color) -> SpherePrimitive {
     SpherePrimitive {
-        pose: pose(center, UnitQuaternion::identity()),
-        size: vector([diameter; 3]).into(),
-        color,
+        pose: Some(pose(center, UnitQuaternion::identity())),
+        size: Some(vector3(vector([diameter; 3]))),
+        color: Some(color),
     }
 }
 
@@ -182,16 +222,16 @@ fn cylinder(
 ) -> CylinderPrimitive {
     let diameter = 2.0 * finite_or_zero(radius);
     CylinderPrimitive {
-        pose: pose(center, rotation_onto(Vector3::z_axis(), axis)),
-        size: vector([diameter, diameter, length]).into(),
+        pose: Some(pose(center, rotation_onto(Vector3::z_axis(), axis))),
+        size: Some(vector3(vector([diameter, diameter, length]))),
         bottom_scale: 1.0,
         top_scale: 1.0,
-        color,
+        color: Some(color),
     }
 }
 
 fn finger_entity(time_ns: u64, index: usize, finger: &FingerFrame) -> SceneEntity {
-    let mut entity = SceneEntity::new(time_ns, WORLD, format!("finger {}", index + 1));
+    let mut entity = entity(time_ns, WORLD, format!("finger {}", index + 1));
     let color = finger_color(index);
     for link in &finger.links {
         let (start, end) = (vector(link.start_m), vector(link.end_m));
@@ -225,17 +265,20 @@ fn force_arrow(head: Vector3<f64>, force_n: Vector3<f64>, color: Color) -> Optio
     let tail = head - along.into_inner() * length;
     let head_length = (0.25 * length).min(0.006);
     Some(ArrowPrimitive {
-        pose: pose(tail, rotation_onto(Vector3::x_axis(), along.into_inner())),
+        pose: Some(pose(
+            tail,
+            rotation_onto(Vector3::x_axis(), along.into_inner()),
+        )),
         shaft_length: length - head_length,
         shaft_diameter: 0.0015,
         head_length,
         head_diameter: 0.004,
-        color,
+        color: Some(color),
     })
 }
 
 fn contact_entity(time_ns: u64, index: usize, contact: Option<&ContactFrame>) -> SceneEntity {
-    let mut entity = SceneEntity::new(time_ns, WORLD, format!("contact {}", index + 1));
+    let mut entity = entity(time_ns, WORLD, format!("contact {}", index + 1));
     let Some(contact) = contact else {
         return entity;
     };
@@ -269,7 +312,7 @@ fn contact_entity(time_ns: u64, index: usize, contact: Option<&ContactFrame>) ->
 }
 
 fn command_entity(time_ns: u64, index: usize, finger: &FingerFrame) -> SceneEntity {
-    let mut entity = SceneEntity::new(time_ns, WORLD, format!("command {}", index + 1));
+    let mut entity = entity(time_ns, WORLD, format!("command {}", index + 1));
     let color = Color {
         a: 0.6,
         ..finger_color(index)
@@ -282,14 +325,30 @@ fn command_entity(time_ns: u64, index: usize, finger: &FingerFrame) -> SceneEnti
     entity
 }
 
+/// The position and orientation of `pose` (origin and identity where left out).
+#[cfg(test)]
+pub(crate) fn pose_of(pose: Option<&Pose>) -> (Vector3<f64>, UnitQuaternion<f64>) {
+    let p = pose.and_then(|p| p.position).unwrap_or_default();
+    let o = pose.and_then(|p| p.orientation).unwrap_or_default();
+    (
+        Vector3::new(p.x, p.y, p.z),
+        orientation([o.x, o.y, o.z, o.w]),
+    )
+}
+
+/// Whether every number in `message` is finite (its debug text has no NaN or inf; no
+/// entity or frame name holds either).
+#[cfg(test)]
+pub(crate) fn all_finite(message: &impl std::fmt::Debug) -> bool {
+    let text = format!("{message:?}");
+    !text.contains("NaN") && !text.contains("inf")
+}
+
 /// Where the arrow of `arrow` has its head: tail plus the full length along its direction.
 #[cfg(test)]
 pub(crate) fn arrow_head(arrow: &ArrowPrimitive) -> nalgebra::Point3<f64> {
-    let p = arrow.pose.position;
-    let o = arrow.pose.orientation;
-    let q = orientation([o.x, o.y, o.z, o.w]);
-    nalgebra::Point3::new(p.x, p.y, p.z)
-        + q * Vector3::x() * (arrow.shaft_length + arrow.head_length)
+    let (tail, q) = pose_of(arrow.pose.as_ref());
+    nalgebra::Point3::from(tail + q * Vector3::x() * (arrow.shaft_length + arrow.head_length))
 }
 
 #[cfg(test)]
@@ -345,17 +404,17 @@ mod tests {
             .unwrap();
         let cone = entity(&scene, &format!("contact {}", i + 1)).cylinders[0];
         assert_eq!((cone.top_scale, cone.bottom_scale), (0.0, 1.0));
-        let o = cone.pose.orientation;
-        let z = orientation([o.x, o.y, o.z, o.w]) * Vector3::z();
-        let c = cone.pose.position;
-        let apex = Vector3::new(c.x, c.y, c.z) + z * (cone.size.z / 2.0);
+        let (c, q) = pose_of(cone.pose.as_ref());
+        let z = q * Vector3::z();
+        let size = cone.size.unwrap();
+        let apex = c + z * (size.z / 2.0);
         assert!((apex - Vector3::from(contact.point_m)).norm() < 1e-9);
         assert!(
             (z - Vector3::from(contact.normal)).norm() < 1e-9,
             "apex side is inward"
         );
-        let half_width = cone.size.x / 2.0;
-        assert!((half_width / cone.size.z - contact.friction_angle_rad.tan()).abs() < 1e-9);
+        let half_width = size.x / 2.0;
+        assert!((half_width / size.z - contact.friction_angle_rad.tan()).abs() < 1e-9);
     }
 
     #[test]
@@ -369,7 +428,7 @@ mod tests {
             c.normal = [f64::NAN; 3];
             c.friction_angle_rad = f64::NAN;
         }
-        let text = serde_json::to_string(&scene_message(&frame)).unwrap();
-        assert!(!text.contains("null"), "a non-finite number leaked: {text}");
+        let scene = scene_message(&frame);
+        assert!(all_finite(&scene), "a non-finite number leaked: {scene:?}");
     }
 }

@@ -1,225 +1,87 @@
-//! Building blocks for the channels' JSON Schemas.
+//! The channels' schemas: protobuf FileDescriptorSets made by Foxglove's SDK.
 //!
-//! Each channel's schema is built from these pieces in the module that defines its message,
-//! so a message type and its schema sit side by side. The Foxglove pieces carry the titles
-//! and field names of Foxglove's well-known schemas, which is what Foxglove reads.
+//! Foxglove's well-known messages (`foxglove.SceneUpdate`, ...) come with the schemas the
+//! SDK ships. A twirl.* message is a Rust struct deriving `foxglove::Encode`, whose
+//! schema the derive makes from the struct's fields (numbered in declaration order) and
+//! names after the struct in a package of its own; [`twirl_schema`] moves it into the
+//! `twirl` package, so `Contacts` is `twirl.Contacts`. Every log carries the schema it was
+//! written with, so a field added to a struct, anywhere in it, is read back correctly from
+//! old and new logs alike.
 
-use serde_json::{Map, Value, json};
+use std::borrow::Cow;
 
-/// `{"type": "number"}` with a description.
-pub(crate) fn number(description: &str) -> Value {
-    json!({ "type": "number", "description": description })
-}
+use foxglove::{Encode, Schema};
+use prost::Message;
+use prost_types::FileDescriptorSet;
 
-/// A non-negative integer.
-pub(crate) fn count(description: &str) -> Value {
-    json!({ "type": "integer", "minimum": 0, "description": description })
-}
+/// The package of twirl's own messages.
+pub const TWIRL_PACKAGE: &str = "twirl";
 
-/// A boolean.
-pub(crate) fn boolean(description: &str) -> Value {
-    json!({ "type": "boolean", "description": description })
-}
-
-/// A string.
-pub(crate) fn string(description: &str) -> Value {
-    json!({ "type": "string", "description": description })
-}
-
-/// A number, or null when it does not apply.
-pub(crate) fn optional_number(description: &str) -> Value {
-    json!({ "type": ["number", "null"], "description": description })
-}
-
-/// An array of `items`.
-pub(crate) fn array(items: Value, description: &str) -> Value {
-    json!({ "type": "array", "items": items, "description": description })
-}
-
-/// An object with a title and properties.
-pub(crate) fn object(title: &str, description: &str, properties: &[(&str, Value)]) -> Value {
-    let properties: Map<String, Value> = properties
-        .iter()
-        .map(|(name, schema)| ((*name).to_owned(), schema.clone()))
-        .collect();
-    json!({
-        "title": title,
-        "description": description,
-        "type": "object",
-        "properties": properties,
-    })
-}
-
-/// Foxglove's `time`: seconds and nanoseconds.
-pub(crate) fn time(description: &str) -> Value {
-    let mut t = object(
-        "time",
-        description,
-        &[
-            ("sec", count("whole seconds")),
-            ("nsec", count("nanoseconds, 0 to 999999999")),
-        ],
-    );
-    t["properties"]["nsec"]["maximum"] = json!(999_999_999);
-    t
-}
-
-/// Foxglove's `duration`, used only as a zero lifetime.
-pub(crate) fn duration(description: &str) -> Value {
-    object(
-        "duration",
-        description,
-        &[
-            ("sec", json!({ "type": "integer" })),
-            ("nsec", count("nanoseconds, 0 to 999999999")),
-        ],
-    )
-}
-
-/// `foxglove.Vector3`.
-pub(crate) fn vector3(description: &str) -> Value {
-    xyz("foxglove.Vector3", description)
-}
-
-/// `foxglove.Point3`.
-pub(crate) fn point3(description: &str) -> Value {
-    xyz("foxglove.Point3", description)
-}
-
-fn xyz(title: &str, description: &str) -> Value {
-    object(
-        title,
-        description,
-        &[
-            ("x", number("x, m")),
-            ("y", number("y, m")),
-            ("z", number("z, m")),
-        ],
-    )
-}
-
-/// `foxglove.Quaternion`.
-pub(crate) fn quaternion(description: &str) -> Value {
-    object(
-        "foxglove.Quaternion",
-        description,
-        &[
-            ("x", number("x")),
-            ("y", number("y")),
-            ("z", number("z")),
-            ("w", number("w")),
-        ],
-    )
-}
-
-/// `foxglove.Pose`.
-pub(crate) fn pose(description: &str) -> Value {
-    object(
-        "foxglove.Pose",
-        description,
-        &[
-            ("position", vector3("position, m")),
-            ("orientation", quaternion("orientation")),
-        ],
-    )
-}
-
-/// `foxglove.Color`.
-pub(crate) fn color(description: &str) -> Value {
-    object(
-        "foxglove.Color",
-        description,
-        &[
-            ("r", number("red, 0 to 1")),
-            ("g", number("green, 0 to 1")),
-            ("b", number("blue, 0 to 1")),
-            ("a", number("alpha, 0 to 1")),
-        ],
-    )
-}
-
-/// A `foxglove.*Primitive`: `pose` (described by `pose_description`), `fields` and the
-/// `color` every primitive has.
-pub(crate) fn primitive(
-    title: &str,
-    description: &str,
-    pose_description: &str,
-    fields: &[(&str, Value)],
-) -> Value {
-    let mut all = vec![("pose", pose(pose_description)), ("color", color("colour"))];
-    all.extend(fields.iter().cloned());
-    object(title, description, &all)
-}
-
-/// The root of a channel's schema: an object whose title is the schema's name.
-pub(crate) fn root(name: &str, description: &str, properties: &[(&str, Value)]) -> Value {
-    let mut schema = object(name, description, properties);
-    if let Value::Object(map) = &mut schema {
-        map.insert(
-            "$schema".to_owned(),
-            json!("https://json-schema.org/draft/2020-12/schema"),
-        );
+/// The schema of the twirl.* message `M`: the derived one, in the `twirl` package.
+pub fn twirl_schema<M: Encode>() -> Schema {
+    let derived = M::get_schema().unwrap_or_else(|| Schema::new("", "protobuf", Vec::new()));
+    let short = derived
+        .name
+        .rsplit_once('.')
+        .map_or(derived.name.as_str(), |(_, name)| name)
+        .to_owned();
+    let mut set = FileDescriptorSet::decode(derived.data.as_ref()).unwrap_or_default();
+    // The derive puts the message itself in the last file, after the well-known types'.
+    if let Some(file) = set.file.last_mut() {
+        file.package = Some(TWIRL_PACKAGE.to_owned());
+        file.name = Some(format!("{TWIRL_PACKAGE}/{short}.proto"));
     }
-    schema
+    Schema::new(
+        format!("{TWIRL_PACKAGE}.{short}"),
+        derived.encoding,
+        Cow::Owned(set.encode_to_vec()),
+    )
+}
+
+/// The schema of Foxglove's well-known message `M`, as the SDK ships it.
+pub fn foxglove_schema<M: Encode>() -> Schema {
+    M::get_schema().unwrap_or_else(|| Schema::new("", "protobuf", Vec::new()))
 }
 
 #[cfg(test)]
-pub(crate) mod check {
-    //! A small JSON Schema checker for the subset the schemas use (type, properties, items,
-    //! minimum, maximum), so tests can prove each message matches its own schema.
+mod tests {
+    use super::*;
 
-    use serde_json::Value;
+    #[derive(foxglove::Encode)]
+    struct Probe {
+        value: f64,
+        inner: Vec<ProbeInner>,
+    }
 
-    /// Checks `value` against `schema`; returns the path of the first mismatch.
-    pub(crate) fn conforms(value: &Value, schema: &Value, path: &str) -> Result<(), String> {
-        if let Some(types) = schema.get("type") {
-            let allowed: Vec<&str> = match types {
-                Value::String(t) => vec![t.as_str()],
-                Value::Array(ts) => ts.iter().filter_map(Value::as_str).collect(),
-                _ => return Err(format!("{path}: bad type in schema")),
-            };
-            let ok = allowed.iter().any(|t| match *t {
-                "object" => value.is_object(),
-                "array" => value.is_array(),
-                "number" => value.is_number(),
-                "integer" => value.is_u64() || value.is_i64(),
-                "boolean" => value.is_boolean(),
-                "string" => value.is_string(),
-                "null" => value.is_null(),
-                _ => false,
-            });
-            if !ok {
-                return Err(format!("{path}: {value} is not {allowed:?}"));
-            }
-        }
-        if let (Some(min), Some(v)) = (
-            schema.get("minimum").and_then(Value::as_f64),
-            value.as_f64(),
-        ) && v < min
-        {
-            return Err(format!("{path}: {v} below {min}"));
-        }
-        if let (Some(max), Some(v)) = (
-            schema.get("maximum").and_then(Value::as_f64),
-            value.as_f64(),
-        ) && v > max
-        {
-            return Err(format!("{path}: {v} above {max}"));
-        }
-        if let Value::Object(fields) = value {
-            let properties = schema.get("properties").and_then(Value::as_object);
-            for (name, field) in fields {
-                let sub = properties
-                    .and_then(|p| p.get(name))
-                    .ok_or_else(|| format!("{path}.{name}: not in the schema"))?;
-                conforms(field, sub, &format!("{path}.{name}"))?;
-            }
-        }
-        if let (Value::Array(items), Some(sub)) = (value, schema.get("items")) {
-            for (i, item) in items.iter().enumerate() {
-                conforms(item, sub, &format!("{path}[{i}]"))?;
-            }
-        }
-        Ok(())
+    #[derive(foxglove::Encode)]
+    struct ProbeInner {
+        x: Option<f64>,
+    }
+
+    #[test]
+    fn a_derived_message_is_named_in_the_twirl_package_with_its_nested_types() {
+        let schema = twirl_schema::<Probe>();
+        assert_eq!(schema.name, "twirl.Probe");
+        assert_eq!(schema.encoding, "protobuf");
+        let set = FileDescriptorSet::decode(schema.data.as_ref()).unwrap();
+        let file = set.file.last().unwrap();
+        assert_eq!(file.package(), "twirl");
+        let message = &file.message_type[0];
+        assert_eq!(message.name(), "Probe");
+        assert_eq!(message.nested_type[0].name(), "ProbeInner");
+        assert!(message.nested_type[0].field[0].proto3_optional());
+        let _ = Probe {
+            value: 0.0,
+            inner: vec![ProbeInner { x: None }],
+        };
+    }
+
+    #[test]
+    fn a_well_known_message_keeps_the_sdk_schema() {
+        let schema = foxglove_schema::<foxglove::messages::SceneUpdate>();
+        assert_eq!(schema.name, "foxglove.SceneUpdate");
+        assert_eq!(schema.encoding, "protobuf");
+        let set = FileDescriptorSet::decode(schema.data.as_ref()).unwrap();
+        assert!(set.file.iter().any(|f| f.package() == "foxglove"));
     }
 }

@@ -57,6 +57,7 @@ pub fn rotating_bar(rotation_rad: f64, frames: usize, duration_ns: u64) -> Vec<L
                     orientation_xyzw: [0.0, 0.0, (angle / 2.0).sin(), (angle / 2.0).cos()],
                     cross_section_m: cross_section_m.clone(),
                     length_m: 0.1,
+                    rotation_rad: angle,
                 },
                 fingers,
                 gait: GaitFrame {

@@ -1,13 +1,18 @@
-//! The log written from a synthetic run and read back with the mcap crate's reader.
+//! The log written from a synthetic run and read back with the mcap crate's reader, each
+//! message decoded by prost-reflect from the schema the log carries (not from twirl's
+//! types), and shown as JSON with the schema's own field names.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use foxglove::messages::{PoseInFrame, SceneUpdate};
 use mcap::read::{Options, Summary};
 use proptest::prelude::*;
+use prost::Message as _;
+use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, SerializeOptions};
 use serde_json::{Value, json};
 
-use super::schema::check::conforms;
+use super::scene::all_finite;
 use super::synthetic::{rotating_bar, summary};
 use super::*;
 
@@ -29,8 +34,8 @@ fn config() -> Value {
 struct ReadBack {
     /// (topic, schema name, log time, message) in file order.
     messages: Vec<(String, String, u64, Value)>,
-    /// Schema name to schema.
-    schemas: BTreeMap<String, Value>,
+    /// (topic, the message's bytes) in file order.
+    raw: Vec<(String, Vec<u8>)>,
     /// Metadata record name to its map.
     metadata: BTreeMap<String, BTreeMap<String, String>>,
 }
@@ -43,12 +48,66 @@ impl ReadBack {
             .filter(move |(t, ..)| t == topic)
             .map(|(_, _, time, message)| (*time, message))
     }
+
+    /// The bytes of every message on `topic`.
+    fn raw_on<'a>(&'a self, topic: &'a str) -> impl Iterator<Item = &'a [u8]> + 'a {
+        self.raw
+            .iter()
+            .filter(move |(t, _)| t == topic)
+            .map(|(_, data)| data.as_slice())
+    }
+}
+
+/// The message `name` of the FileDescriptorSet `schema`.
+fn descriptor(schema: &[u8], name: &str) -> MessageDescriptor {
+    DescriptorPool::decode(schema)
+        .unwrap()
+        .get_message_by_name(name)
+        .unwrap_or_else(|| panic!("{name} is not in its own schema"))
+}
+
+/// Fails on a field the schema does not know, anywhere in `message`.
+fn all_fields_known(message: &DynamicMessage, path: &str) {
+    assert_eq!(
+        message.unknown_fields().count(),
+        0,
+        "{path}: unknown fields"
+    );
+    for (field, value) in message.fields() {
+        let path = format!("{path}.{}", field.name());
+        match value {
+            prost_reflect::Value::Message(m) => all_fields_known(m, &path),
+            prost_reflect::Value::List(items) => {
+                for item in items {
+                    if let prost_reflect::Value::Message(m) = item {
+                        all_fields_known(m, &path);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// `data` decoded with its schema, as JSON with the schema's field names (absent fields
+/// left out, 64-bit integers as numbers, timestamps as RFC 3339 text).
+fn decode(descriptor: &MessageDescriptor, data: &[u8], topic: &str) -> Value {
+    let message = DynamicMessage::decode(descriptor.clone(), data).unwrap();
+    all_fields_known(&message, topic);
+    let options = SerializeOptions::new()
+        .use_proto_field_name(true)
+        .stringify_64_bit_integers(false)
+        .skip_default_fields(false);
+    message
+        .serialize_with_options(serde_json::value::Serializer, &options)
+        .unwrap()
 }
 
 fn read_back(path: &Path) -> ReadBack {
     let bytes = std::fs::read(path).unwrap();
     let mut messages = Vec::new();
-    let mut schemas = BTreeMap::new();
+    let mut raw = Vec::new();
+    let mut descriptors = BTreeMap::new();
     for message in
         mcap::MessageStream::new_with_options(&bytes, Options::ValidateChunkCrcs.into()).unwrap()
     {
@@ -57,16 +116,16 @@ fn read_back(path: &Path) -> ReadBack {
         assert_eq!(channel.message_encoding, MESSAGE_ENCODING);
         let schema = channel.schema.as_ref().expect("every channel has a schema");
         assert_eq!(schema.encoding, SCHEMA_ENCODING);
-        schemas.insert(
-            schema.name.clone(),
-            serde_json::from_slice(&schema.data).unwrap(),
-        );
+        let descriptor = descriptors
+            .entry(schema.name.clone())
+            .or_insert_with(|| descriptor(&schema.data, &schema.name));
         messages.push((
             channel.topic.clone(),
             schema.name.clone(),
             message.log_time,
-            serde_json::from_slice(&message.data).unwrap(),
+            decode(descriptor, &message.data, &channel.topic),
         ));
+        raw.push((channel.topic.clone(), message.data.to_vec()));
     }
     let summary = Summary::read(&bytes).unwrap().expect("a summary section");
     let metadata = summary
@@ -79,7 +138,7 @@ fn read_back(path: &Path) -> ReadBack {
         .collect();
     ReadBack {
         messages,
-        schemas,
+        raw,
         metadata,
     }
 }
@@ -150,16 +209,15 @@ fn log_times_are_the_frames_times_in_order() {
         times.windows(2).all(|w| w[0] <= w[1]),
         "monotonic in file order"
     );
+    let log_times: Vec<u64> = read.on("/bar/pose").map(|(t, _)| t).collect();
     let pose_times: Vec<u64> = read
-        .on("/bar/pose")
-        .map(|(t, m)| {
-            let stamp = &m["timestamp"];
-            let from_stamp =
-                stamp["sec"].as_u64().unwrap() * 1_000_000_000 + stamp["nsec"].as_u64().unwrap();
-            assert_eq!(from_stamp, t, "message timestamp = log time");
-            t
+        .raw_on("/bar/pose")
+        .map(|data| {
+            let pose = PoseInFrame::decode(data).unwrap();
+            pose.timestamp.unwrap().total_nanos()
         })
         .collect();
+    assert_eq!(pose_times, log_times, "message timestamp = log time");
     let frame_times: Vec<u64> = frames.iter().map(|f| f.time_ns).collect();
     assert_eq!(pose_times, frame_times);
     assert_eq!(*frame_times.last().unwrap(), 3_000_000_000);
@@ -198,7 +256,7 @@ fn the_rotation_from_bar_pose_is_the_rotation_the_run_made() {
 }
 
 #[test]
-fn every_message_conforms_to_its_own_schema_titled_with_its_name() {
+fn every_message_decodes_with_its_own_schema_and_every_field_is_known() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.mcap");
     let mut frames = rotating_bar(1.0, 12, 1_000_000_000);
@@ -212,13 +270,11 @@ fn every_message_conforms_to_its_own_schema_titled_with_its_name() {
         log.write_frame(frame).unwrap();
     }
     log.finish(&json!({})).unwrap();
+    // read_back decodes every message with its schema and checks every field is known.
     let read = read_back(&path);
-    for (name, schema) in &read.schemas {
-        assert_eq!(schema["title"], name.as_str());
-    }
-    for (topic, schema, _, message) in &read.messages {
-        conforms(message, &read.schemas[schema], topic).unwrap();
-    }
+    let (_, tendons) = read.on("/tendons").next().unwrap();
+    assert_eq!(tendons["fingers"][2]["tensions_n"], json!([5.0, 2.0]));
+    assert_eq!(tendons["fingers"][2]["finger"], 3);
     assert_eq!(
         read.on("/tendons").count(),
         8,
@@ -299,7 +355,7 @@ fn a_frame_earlier_than_the_last_is_refused_and_the_log_still_finishes() {
 }
 
 #[test]
-fn a_contact_in_the_air_is_null_on_the_plots_and_empty_in_the_scene() {
+fn a_contact_in_the_air_leaves_its_angles_out_with_the_reason_and_is_empty_in_the_scene() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("run.mcap");
     let frames = write_synthetic(&path, 1.0, 9);
@@ -312,16 +368,34 @@ fn a_contact_in_the_air_is_null_on_the_plots_and_empty_in_the_scene() {
         .collect();
     assert!(!in_air.is_empty());
     let contacts: Vec<&Value> = read.on("/contacts").map(|(_, m)| m).collect();
+    let scenes: Vec<&Value> = read.on("/scene").map(|(_, m)| m).collect();
     for &i in &in_air {
         let finger1 = &contacts[i]["fingers"][0];
         assert_eq!(finger1["in_contact"], false);
-        assert!(finger1["force_angle_deg"].is_null());
+        for left_out in ["force_angle_deg", "friction_angle_deg"] {
+            assert!(finger1.get(left_out).is_none(), "{finger1}");
+        }
+        assert_eq!(finger1["no_angles_because"], plots::IN_THE_AIR);
+        let contact1 = scenes[i]["entities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["id"] == "contact 1")
+            .unwrap();
+        assert_eq!(contact1["arrows"], json!([]));
+        assert_eq!(contact1["spheres"], json!([]));
     }
     let touching = &contacts[0]["fingers"][0];
     let expected = synthetic::TANGENTIAL_FORCE_N
         .atan2(synthetic::NORMAL_FORCE_N)
         .to_degrees();
     assert!((touching["force_angle_deg"].as_f64().unwrap() - expected).abs() < 1e-9);
+    assert_eq!(touching["no_angles_because"], "");
+    let friction = synthetic::MU.atan().to_degrees();
+    assert!((touching["friction_angle_deg"].as_f64().unwrap() - friction).abs() < 1e-9);
+    // The bar's rotation beside the angles, for Figure 2-3's axes.
+    let last = contacts.last().unwrap();
+    assert!((last["bar_rotation_deg"].as_f64().unwrap() - 1.0_f64.to_degrees()).abs() < 1e-9);
 }
 
 fn arbitrary_f64() -> impl Strategy<Value = f64> {
@@ -379,9 +453,9 @@ proptest! {
         log.finish(&json!({})).unwrap();
         let read = read_back(&path);
         prop_assert_eq!(read.messages.len(), CHANNELS.len());
-        let (_, scene) = read.on("/scene").next().unwrap();
+        let scene = SceneUpdate::decode(read.raw_on("/scene").next().unwrap()).unwrap();
         // The 3D scene is drawn from sanitised geometry: no NaN reaches Foxglove's renderer.
-        prop_assert!(!scene.to_string().contains("null"));
+        prop_assert!(all_finite(&scene), "{:?}", scene);
     }
 }
 
@@ -406,10 +480,11 @@ fn frames_of_a_simulated_run_conform_to_the_schemas_and_match_its_ground_truth()
         }
     }
     log.finish(&run.summary(0.0, false)).unwrap();
+    // Every message decodes with its own schema, every field known.
     let read = read_back(&path);
-    for (topic, schema, _, message) in &read.messages {
-        conforms(message, &read.schemas[schema], topic).unwrap();
-    }
+    let (_, contacts) = read.on("/contacts").last().unwrap();
+    let rotation = contacts["bar_rotation_deg"].as_f64().unwrap();
+    assert!((rotation - run.rotation_deg()).abs() < 1e-9, "{rotation}");
     // The frame is the simulator's state: three fingers of three links each ending at the
     // fingertip, at least two touching the bar and pushing into it, each contact's force
     // angle that of its own force, and the servo's commanded forces.

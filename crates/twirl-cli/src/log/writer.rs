@@ -1,7 +1,8 @@
 //! [`LogWriter`]: a run's MCAP file, one [`LogFrame`] at a time.
 //!
-//! Zstd-compressed chunks of JSON messages with JSON Schemas; log time and publish time are
-//! the frame's simulated time. The first record after the header is the metadata record
+//! Zstd-compressed chunks of protobuf messages with their schemas (FileDescriptorSets, see
+//! [`super::schema`]); log time and publish time are the frame's simulated time. A frame is
+//! encoded once, as an [`EncodedFrame`], which the live view sends on as it is. The first record after the header is the metadata record
 //! `twirl` (`version`, and `config`: the whole configuration as a JSON string), so even a
 //! run cut short says what it was; [`LogWriter::finish`] adds the metadata record `summary`
 //! (`json`: the run summary) and renames the file into place. An interrupted run is
@@ -16,18 +17,16 @@ use std::fmt;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
+use foxglove::messages::{FrameTransforms, PoseInFrame, SceneUpdate};
+use foxglove::{Encode, Schema};
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Compression, McapError, WriteOptions};
 use serde::Serialize;
-use serde_json::Value;
 
-use super::foxglove::{
-    FRAME_TRANSFORMS, POSE_IN_FRAME, SCENE_UPDATE, frame_transforms_schema, pose_in_frame_schema,
-    scene_update_schema,
-};
 use super::frame::LogFrame;
-use super::plots::{self, CONTACTS, FORCE, GAIT, JOINTS, SERVO, TENDONS};
+use super::plots::{self, CommandedForce, Contacts, FingerJoints, Gait, ServoTiming, Tendons};
 use super::scene::{bar_pose_message, scene_message, transforms_message};
+use super::schema::{foxglove_schema, twirl_schema};
 use crate::output::{OutputError, OutputFile};
 
 /// The twirl version written into every log.
@@ -37,71 +36,120 @@ pub const CONFIG_METADATA: &str = "twirl";
 /// Name of the metadata record holding the run summary.
 pub const SUMMARY_METADATA: &str = "summary";
 /// Message encoding of every channel.
-pub const MESSAGE_ENCODING: &str = "json";
+pub const MESSAGE_ENCODING: &str = "protobuf";
 /// Schema encoding of every channel.
-pub const SCHEMA_ENCODING: &str = "jsonschema";
+pub const SCHEMA_ENCODING: &str = "protobuf";
 
-/// A channel of the log: its topic, schema name and schema.
+/// A channel of the log: its topic and its schema.
 #[derive(Debug, Clone, Copy)]
 pub struct ChannelSpec {
     /// Topic.
     pub topic: &'static str,
-    /// Schema name (Foxglove's where it has one).
-    pub schema_name: &'static str,
-    /// Builds the JSON Schema.
-    pub schema: fn() -> Value,
+    /// Its schema: Foxglove's for a well-known message, twirl's own otherwise.
+    pub schema: fn() -> Schema,
+}
+
+impl ChannelSpec {
+    /// The schema's name.
+    pub fn schema_name(&self) -> String {
+        (self.schema)().name
+    }
 }
 
 /// The channels every log has, in the order they are registered.
 pub const CHANNELS: [ChannelSpec; 8] = [
     ChannelSpec {
         topic: "/scene",
-        schema_name: SCENE_UPDATE,
-        schema: scene_update_schema,
+        schema: foxglove_schema::<SceneUpdate>,
     },
     ChannelSpec {
         topic: "/tf",
-        schema_name: FRAME_TRANSFORMS,
-        schema: frame_transforms_schema,
+        schema: foxglove_schema::<FrameTransforms>,
     },
     ChannelSpec {
         topic: "/bar/pose",
-        schema_name: POSE_IN_FRAME,
-        schema: pose_in_frame_schema,
+        schema: foxglove_schema::<PoseInFrame>,
     },
     ChannelSpec {
         topic: "/fingers/joints",
-        schema_name: JOINTS,
-        schema: plots::joints_schema,
+        schema: twirl_schema::<FingerJoints>,
     },
     ChannelSpec {
         topic: "/fingers/force",
-        schema_name: FORCE,
-        schema: plots::force_schema,
+        schema: twirl_schema::<CommandedForce>,
     },
     ChannelSpec {
         topic: "/contacts",
-        schema_name: CONTACTS,
-        schema: plots::contacts_schema,
+        schema: twirl_schema::<Contacts>,
     },
     ChannelSpec {
         topic: "/gait",
-        schema_name: GAIT,
-        schema: plots::gait_schema,
+        schema: twirl_schema::<Gait>,
     },
     ChannelSpec {
         topic: "/servo",
-        schema_name: SERVO,
-        schema: plots::servo_schema,
+        schema: twirl_schema::<ServoTiming>,
     },
 ];
 
 /// The channel added with the first frame that has tendon tensions.
 pub const TENDONS_CHANNEL: ChannelSpec = ChannelSpec {
     topic: "/tendons",
-    schema_name: TENDONS,
-    schema: plots::tendons_schema,
+    schema: twirl_schema::<Tendons>,
 };
+
+/// One frame's messages, encoded: one a channel of [`CHANNELS`] in that order, then
+/// `/tendons` if the frame has tensions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EncodedFrame {
+    /// The frame's simulated time, ns.
+    pub time_ns: u64,
+    /// The messages of [`CHANNELS`], in order.
+    pub messages: [Vec<u8>; CHANNELS.len()],
+    /// The `/tendons` message, if any.
+    pub tendons: Option<Vec<u8>>,
+}
+
+impl EncodedFrame {
+    /// Encodes every message of `frame`.
+    pub fn of(frame: &LogFrame) -> Result<Self, LogError> {
+        Ok(Self {
+            time_ns: frame.time_ns,
+            messages: [
+                encode(&scene_message(frame))?,
+                encode(&transforms_message(frame))?,
+                encode(&bar_pose_message(frame))?,
+                encode(&plots::joints_message(frame))?,
+                encode(&plots::force_message(frame))?,
+                encode(&plots::contacts_message(frame))?,
+                encode(&plots::gait_message(frame))?,
+                encode(&plots::servo_message(frame))?,
+            ],
+            tendons: plots::tendons_message(frame)
+                .map(|m| encode(&m))
+                .transpose()?,
+        })
+    }
+
+    /// Each message with its channel, `/tendons` last.
+    pub fn iter(&self) -> impl Iterator<Item = (&ChannelSpec, &[u8])> {
+        CHANNELS
+            .iter()
+            .zip(self.messages.iter().map(Vec::as_slice))
+            .chain(self.tendons.as_deref().map(|m| (&TENDONS_CHANNEL, m)))
+    }
+}
+
+fn encode<M: Encode>(message: &M) -> Result<Vec<u8>, LogError> {
+    let mut data = Vec::with_capacity(message.encoded_len().unwrap_or(256));
+    message
+        .encode(&mut data)
+        .map_err(|e| LogError::EncodeMessage {
+            schema: M::get_schema().map(|s| s.name).unwrap_or_default(),
+            detail: e.to_string(),
+        })?;
+    Ok(data)
+}
 
 /// Why the log could not be written.
 #[derive(Debug)]
@@ -115,7 +163,14 @@ pub enum LogError {
         /// What failed.
         source: McapError,
     },
-    /// A message, the configuration or the summary could not be encoded as JSON.
+    /// A message could not be encoded.
+    EncodeMessage {
+        /// The message's schema name.
+        schema: String,
+        /// Why.
+        detail: String,
+    },
+    /// The configuration or the summary could not be encoded as JSON.
     Encode {
         /// What was being encoded.
         what: &'static str,
@@ -136,6 +191,9 @@ impl fmt::Display for LogError {
         match self {
             Self::Output(e) => e.fmt(f),
             Self::Mcap { path, source } => write!(f, "cannot write {}: {source}", path.display()),
+            Self::EncodeMessage { schema, detail } => {
+                write!(f, "cannot encode a {schema} message: {detail}")
+            }
             Self::Encode { what, source } => {
                 write!(f, "cannot encode the {what} as JSON: {source}")
             }
@@ -156,7 +214,7 @@ impl std::error::Error for LogError {
             Self::Output(e) => Some(e),
             Self::Mcap { source, .. } => Some(source),
             Self::Encode { source, .. } => Some(source),
-            Self::TimeWentBack { .. } => None,
+            Self::EncodeMessage { .. } | Self::TimeWentBack { .. } => None,
         }
     }
 }
@@ -259,6 +317,11 @@ impl LogWriter {
     /// Writes one frame to every channel; frames must come in time order (equal times
     /// allowed).
     pub fn write_frame(&mut self, frame: &LogFrame) -> Result<(), LogError> {
+        self.write_encoded(&EncodedFrame::of(frame)?)
+    }
+
+    /// Writes one frame already encoded, as [`LogWriter::write_frame`] does.
+    pub fn write_encoded(&mut self, frame: &EncodedFrame) -> Result<(), LogError> {
         let t = frame.time_ns;
         if let Some(previous_ns) = self.last_ns
             && t < previous_ns
@@ -268,16 +331,11 @@ impl LogWriter {
                 time_ns: t,
             });
         }
-        let [scene, tf, bar_pose, joints, force, contacts, gait, servo] = self.channels;
-        self.message(scene, t, &scene_message(frame))?;
-        self.message(tf, t, &transforms_message(frame))?;
-        self.message(bar_pose, t, &bar_pose_message(frame))?;
-        self.message(joints, t, &plots::joints_message(frame))?;
-        self.message(force, t, &plots::force_message(frame))?;
-        self.message(contacts, t, &plots::contacts_message(frame))?;
-        self.message(gait, t, &plots::gait_message(frame))?;
-        self.message(servo, t, &plots::servo_message(frame))?;
-        if let Some(tendons) = plots::tendons_message(frame) {
+        let channels = self.channels;
+        for (&id, data) in channels.iter().zip(&frame.messages) {
+            self.message(id, t, data)?;
+        }
+        if let Some(tendons) = &frame.tendons {
             let id = match self.tendons {
                 Some(id) => id,
                 None => {
@@ -286,7 +344,7 @@ impl LogWriter {
                     *self.tendons.insert(id)
                 }
             };
-            self.message(id, t, &tendons)?;
+            self.message(id, t, tendons)?;
         }
         self.first_ns.get_or_insert(t);
         self.last_ns = Some(t);
@@ -330,16 +388,7 @@ impl LogWriter {
         Ok(stats)
     }
 
-    fn message(
-        &mut self,
-        channel_id: u16,
-        time_ns: u64,
-        message: &impl Serialize,
-    ) -> Result<(), LogError> {
-        let data = serde_json::to_vec(message).map_err(|source| LogError::Encode {
-            what: "log message",
-            source,
-        })?;
+    fn message(&mut self, channel_id: u16, time_ns: u64, data: &[u8]) -> Result<(), LogError> {
         let header = MessageHeader {
             channel_id,
             // Wraps after 4 billion messages, as MCAP's 32-bit sequence does.
@@ -348,7 +397,7 @@ impl LogWriter {
             publish_time: time_ns,
         };
         self.mcap
-            .write_to_known_channel(&header, &data)
+            .write_to_known_channel(&header, data)
             .map_err(|source| self.mcap_error(source))?;
         self.messages += 1;
         Ok(())
@@ -366,7 +415,7 @@ fn add_channel<W: std::io::Write + std::io::Seek>(
     mcap: &mut mcap::Writer<W>,
     spec: &ChannelSpec,
 ) -> Result<u16, McapError> {
-    let schema = (spec.schema)().to_string();
-    let schema_id = mcap.add_schema(spec.schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
+    let schema = (spec.schema)();
+    let schema_id = mcap.add_schema(&schema.name, &schema.encoding, &schema.data)?;
     mcap.add_channel(schema_id, spec.topic, MESSAGE_ENCODING, &BTreeMap::new())
 }

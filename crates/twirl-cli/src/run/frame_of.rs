@@ -83,6 +83,7 @@ fn bar_frame(scene: &Scene) -> BarFrame {
             .map(|v| [f64::from(v[0]), f64::from(v[1])])
             .collect(),
         length_m: f64::from(scene.config().bar.length_m),
+        rotation_rad: 0.0,
     }
 }
 
@@ -155,7 +156,10 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
     } = sim.controller().timing();
     LogFrame {
         time_ns: (scene.time_s() * 1e9).round() as u64,
-        bar: bar_frame(scene),
+        bar: BarFrame {
+            rotation_rad: sim.tracker().rotation(),
+            ..bar_frame(scene)
+        },
         fingers,
         gait: GaitFrame {
             phase,
