@@ -35,6 +35,10 @@ enum Command {
     /// Summarise a log written by `twirl sim`: its channels, message counts,
     /// simulated duration and the run's summary.
     Info(commands::info::InfoArgs),
+    /// Print the Foxglove layout made for twirl's logs (save it, then in Foxglove:
+    /// Layouts, Import from file): the 3D scene, force and friction angles, the gait,
+    /// commanded against measured force, servo timing.
+    Layout(commands::layout::LayoutArgs),
     /// Draw the paper's Figure 4-2 or 4-3 (section 4, eqs 21-22): the force
     /// a cylindrical fingertip actually applies when the contact is not
     /// where the servo assumes.
@@ -48,6 +52,7 @@ fn main() -> ExitCode {
         Command::Config(args) => commands::config::run(&args),
         Command::Statics(args) => commands::statics::run(&args),
         Command::Info(args) => commands::info::run(&args),
+        Command::Layout(args) => commands::layout::run(&args),
         Command::Errors(args) => commands::errors::run(&args),
     };
     match result {

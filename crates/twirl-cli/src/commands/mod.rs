@@ -3,5 +3,6 @@
 pub mod config;
 pub mod errors;
 pub mod info;
+pub mod layout;
 pub mod sim;
 pub mod statics;

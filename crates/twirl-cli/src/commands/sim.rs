@@ -492,9 +492,13 @@ fn report(args: &SimArgs, summary: &RunSummary, frames: u64) -> Result<(), CliEr
     } else {
         let mut text = summary.to_string();
         text.push_str(&format!(
-            "\nlog          {} ({frames} frames)",
+            "\nlog          {} ({frames} frames; open it in Foxglove)",
             args.out.display()
         ));
+        text.push_str(
+            "\nlayout       `twirl layout > twirl-layout.json`, then in Foxglove: Layouts, \
+             Import from file",
+        );
         if let Some(path) = &args.animate {
             text.push_str(&format!("\nanimation    {}", path.display()));
         }
