@@ -196,6 +196,15 @@ fn bad_flags_and_files_are_one_line_exit_2_and_write_nothing() {
         sim(&["--tendon-rate", "200"]),
         &["--tendon-rate = 200", "add --tendons"],
     );
+    check(sim(&["--pace", "2"]), &["--pace", "only with --live"]);
+    check(
+        sim(&["--live", "127.0.0.1:0", "--pace", "0"]),
+        &["--pace = 0", "> 0"],
+    );
+    check(
+        sim(&["--live", "127.0.0.1:0", "--pace", "inf"]),
+        &["--pace = inf"],
+    );
     // Flags that pass alone but give a hand that cannot be built: the error says so.
     check(
         sim(&["--finger-radius", "0.02"]),

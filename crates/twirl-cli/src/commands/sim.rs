@@ -8,6 +8,7 @@
 //! `--force`.
 
 use std::io::IsTerminal;
+use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
@@ -15,7 +16,11 @@ use std::time::{Duration, Instant};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use twirl_cli::animate::{AnimateOptions, write_svg};
-use twirl_cli::log::{Decimator, LogFrame, LogWriter, interrupt_flag};
+#[cfg(feature = "live")]
+use twirl_cli::log::Pace;
+#[cfg(feature = "live")]
+use twirl_cli::log::live::LiveView;
+use twirl_cli::log::{Decimator, EncodedFrame, LogFrame, LogWriter, interrupt_flag};
 use twirl_cli::output::OutputFile;
 use twirl_cli::run::config::RunConfig;
 use twirl_cli::run::summary::RunSummary;
@@ -190,6 +195,21 @@ pub struct SimArgs {
     /// Frames per simulated second kept in the log, Hz [default: 50]
     #[arg(long, value_name = "HZ")]
     pub log_rate: Option<f64>,
+    /// Serve the run live over the Foxglove WebSocket protocol while it simulates (in
+    /// Foxglove: Open connection, Foxglove WebSocket, ws://ADDR); the log is still written.
+    /// ADDR is HOST:PORT or a port on 127.0.0.1 [default ADDR: 127.0.0.1:8765]
+    #[arg(
+        long,
+        value_name = "ADDR",
+        num_args = 0..=1,
+        default_missing_value = "127.0.0.1:8765",
+        value_parser = live_addr
+    )]
+    pub live: Option<SocketAddr>,
+    /// With --live: simulated seconds a wall second (1 is real time, 0.5 half speed)
+    /// [default: 1]
+    #[arg(long, value_name = "FACTOR")]
+    pub pace: Option<f64>,
 }
 
 /// Frames per simulated second in the animation (a minute stays near a megabyte).
@@ -361,12 +381,39 @@ fn progress_bar(args: &SimArgs, target: usize) -> ProgressBar {
     bar
 }
 
-/// The kept frames of a run: every frame at the log rate goes to the log, every frame at
-/// the animation rate to the animation; the last state always goes to both.
+/// The live view of a run and the pace it is held to.
+#[cfg(feature = "live")]
+struct Live {
+    view: LiveView,
+    pace: Pace,
+}
+
+/// No live view: a build without the `live` feature refuses `--live` before the run.
+#[cfg(not(feature = "live"))]
+enum Live {}
+
+impl Live {
+    /// Sends `frame` once its simulated time is due.
+    #[cfg(feature = "live")]
+    fn publish(&mut self, frame: &EncodedFrame) {
+        self.pace.wait_for(frame.time_ns);
+        self.view.publish(frame);
+    }
+
+    #[cfg(not(feature = "live"))]
+    fn publish(&mut self, _: &EncodedFrame) {
+        match *self {}
+    }
+}
+
+/// The kept frames of a run: every frame at the log rate goes to the log (and the live
+/// view), every frame at the animation rate to the animation; the last state always goes
+/// to all.
 struct Recorder {
     log: LogWriter,
     log_every: Decimator,
     animation: Option<(PathBuf, Decimator, Vec<LogFrame>)>,
+    live: Option<Live>,
     last_logged_ns: Option<u64>,
 }
 
@@ -393,10 +440,14 @@ impl Recorder {
         }
         let frame = run.frame();
         if to_log {
+            let encoded = EncodedFrame::of(&frame).map_err(|e| CliError::Failed(e.to_string()))?;
             self.log
-                .write_frame(&frame)
+                .write_encoded(&encoded)
                 .map_err(|e| CliError::Failed(e.to_string()))?;
             self.last_logged_ns = Some(t);
+            if let Some(live) = &mut self.live {
+                live.publish(&encoded);
+            }
         }
         if to_animation && let Some((_, _, frames)) = &mut self.animation {
             frames.push(frame);
@@ -411,6 +462,56 @@ fn check_writable(path: &Path, force: bool) -> Result<(), CliError> {
     OutputFile::create(path, force)
         .map(drop)
         .map_err(|e| CliError::BadInput(format!("--animate: {e}")))
+}
+
+/// The address of `--live`: `HOST:PORT` (`localhost:8765`, `0.0.0.0:8765`) or a port alone,
+/// on 127.0.0.1.
+fn live_addr(text: &str) -> Result<SocketAddr, String> {
+    if let Ok(port) = text.parse::<u16>() {
+        return Ok(SocketAddr::from(([127, 0, 0, 1], port)));
+    }
+    let why = |detail: String| format!("{detail} (give HOST:PORT, as 127.0.0.1:8765, or a port)");
+    text.to_socket_addrs()
+        .map_err(|e| why(e.to_string()))?
+        .next()
+        .ok_or_else(|| why("no address of that name".to_owned()))
+}
+
+/// Starts the live view of `--live`, if given.
+fn live(args: &SimArgs) -> Result<Option<Live>, CliError> {
+    let pace = match args.pace {
+        Some(_) if args.live.is_none() => {
+            return Err(CliError::BadInput(
+                "--pace: only with --live (a run without a viewer goes as fast as it can)"
+                    .to_owned(),
+            ));
+        }
+        Some(factor) => positive("--pace", factor)?,
+        None => 1.0,
+    };
+    let Some(addr) = args.live else {
+        return Ok(None);
+    };
+    #[cfg(feature = "live")]
+    {
+        let view = LiveView::start(addr).map_err(|e| CliError::BadInput(format!("--live: {e}")))?;
+        // Where to connect, before the first step: a viewer (or a test) can wait for it.
+        eprintln!(
+            "live: serving the run on ws://{} (Foxglove: Open connection, Foxglove WebSocket)",
+            view.addr()
+        );
+        Ok(Some(Live {
+            view,
+            pace: Pace::new(pace),
+        }))
+    }
+    #[cfg(not(feature = "live"))]
+    {
+        let _ = pace;
+        Err(CliError::BadInput(format!(
+            "--live = {addr}: this twirl was built without the `live` feature"
+        )))
+    }
 }
 
 /// Runs the simulation.
@@ -428,6 +529,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     }
     let log = LogWriter::create(&args.out, &config, args.force)
         .map_err(|e| CliError::BadInput(format!("--out: {e}")))?;
+    let live = live(args)?;
     let stop = interrupt_flag().map_err(|e| CliError::Failed(e.to_string()))?;
     let mut recorder = Recorder {
         log,
@@ -436,6 +538,7 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
             .animate
             .clone()
             .map(|p| (p, Decimator::from_rate_hz(ANIMATE_RATE_HZ), Vec::new())),
+        live,
         last_logged_ns: None,
     };
     let bar = progress_bar(args, sim.target_regrasps());
@@ -467,7 +570,18 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     recorder.record(&sim, true)?;
     bar.finish_and_clear();
     let summary = sim.summary(started.elapsed().as_secs_f64(), interrupted);
-    let Recorder { log, animation, .. } = recorder;
+    let Recorder {
+        log,
+        animation,
+        live,
+        ..
+    } = recorder;
+    #[cfg(feature = "live")]
+    if let Some(live) = live {
+        live.view.finish();
+    }
+    #[cfg(not(feature = "live"))]
+    let _: Option<Live> = live;
     let stats = log
         .finish(&summary)
         .map_err(|e| CliError::Failed(e.to_string()))?;
@@ -523,6 +637,33 @@ mod tests {
         let line = Line::try_parse_from(std::iter::once("sim").chain(args.iter().copied()))
             .map_err(|e| e.to_string())?;
         configuration(&line.args).map_err(|e| e.to_string())
+    }
+
+    fn live_of(args: &[&str]) -> Result<Option<SocketAddr>, String> {
+        Line::try_parse_from(std::iter::once("sim").chain(args.iter().copied()))
+            .map(|line| line.args.live)
+            .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn live_takes_an_address_a_host_and_port_or_a_port_and_defaults_to_8765() {
+        let local = |port| Some(SocketAddr::from(([127, 0, 0, 1], port)));
+        assert_eq!(live_of(&[]), Ok(None));
+        assert_eq!(live_of(&["--live"]), Ok(local(8765)));
+        // The flag's value is optional: a flag after it is not taken for it.
+        assert_eq!(live_of(&["--live", "--tendons"]), Ok(local(8765)));
+        assert_eq!(live_of(&["--live", "9000"]), Ok(local(9000)));
+        assert_eq!(live_of(&["--live=127.0.0.1:0"]), Ok(local(0)));
+        assert_eq!(
+            live_of(&["--live", "0.0.0.0:8765"]),
+            Ok(Some(SocketAddr::from(([0, 0, 0, 0], 8765))))
+        );
+        let localhost = live_of(&["--live", "localhost:8766"]).unwrap().unwrap();
+        assert!(localhost.ip().is_loopback() && localhost.port() == 8766);
+        for bad in ["nonsense", "127.0.0.1:99999", "70000"] {
+            let e = live_of(&["--live", bad]).unwrap_err();
+            assert!(e.contains("--live") && e.contains(bad), "{e}");
+        }
     }
 
     #[test]

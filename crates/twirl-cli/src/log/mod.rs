@@ -18,7 +18,9 @@
 //! | `/servo` | `twirl.ServoTiming` | execution time, jitter, overruns |
 //! | `/tendons` | `twirl.Tendons` | tensions, from the first frame that has them |
 //!
-//! A frame is encoded once, as an [`EncodedFrame`].
+//! A frame is encoded once, as an [`EncodedFrame`]; with the `live` feature,
+//! `live::LiveView` serves the same bytes over the Foxglove WebSocket protocol while the
+//! run goes on, held to a [`Pace`].
 //!
 //! ```
 //! use twirl_cli::log::{LogWriter, synthetic};
@@ -42,6 +44,9 @@ mod frame;
 pub(crate) mod geometry;
 pub mod info;
 mod interrupt;
+#[cfg(feature = "live")]
+pub mod live;
+mod pace;
 pub mod plots;
 pub mod scene;
 pub mod schema;
@@ -55,6 +60,7 @@ pub use frame::{
     LinkSegment, LogFrame, ServoFrame,
 };
 pub use interrupt::{InterruptError, interrupt_flag};
+pub use pace::Pace;
 pub use writer::{
     CHANNELS, CONFIG_METADATA, ChannelSpec, EncodedFrame, LogError, LogStats, LogWriter,
     MESSAGE_ENCODING, SCHEMA_ENCODING, SUMMARY_METADATA, TENDONS_CHANNEL, TWIRL_VERSION,
