@@ -2,9 +2,9 @@
 //!
 //! Zstd-compressed chunks of protobuf messages with their schemas (FileDescriptorSets, see
 //! [`super::schema`]); log time and publish time are the frame's simulated time. A frame is
-//! encoded once, as an [`EncodedFrame`], which the live view sends on as it is. The first record after the header is the metadata record
-//! `twirl` (`version`, and `config`: the whole configuration as a JSON string), so even a
-//! run cut short says what it was; [`LogWriter::finish`] adds the metadata record `summary`
+//! encoded once, as an [`EncodedFrame`], which the live view sends on as it is. The first
+//! record after the header is the metadata record `twirl` (`version`, and `config`: the
+//! whole configuration as a JSON string), so even a run cut short says what it was; [`LogWriter::finish`] adds the metadata record `summary`
 //! (`json`: the run summary) and renames the file into place. An interrupted run is
 //! finished the same way: stop simulating, call `finish` with the summary so far.
 //! A writer dropped without `finish` leaves no file behind.
