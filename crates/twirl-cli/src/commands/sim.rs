@@ -9,15 +9,15 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use twirl_cli::animate::{AnimateOptions, write_svg};
-use twirl_cli::log::{Decimator, LogFrame, LogWriter, interrupt_flag};
+use twirl_cli::log::{LogWriter, interrupt_flag};
 use twirl_cli::output::OutputFile;
 use twirl_cli::run::config::RunConfig;
+use twirl_cli::run::recorder::{Recorder, drive};
 use twirl_cli::run::summary::RunSummary;
 use twirl_cli::run::{Run, RunError, paper_rates_hz};
 use twirl_sim::{BarShape, HandLayoutKind, Mode, PlanarEngine, SimConfig, TendonConfig};
@@ -361,50 +361,6 @@ fn progress_bar(args: &SimArgs, target: usize) -> ProgressBar {
     bar
 }
 
-/// The kept frames of a run: every frame at the log rate goes to the log, every frame at
-/// the animation rate to the animation; the last state always goes to both.
-struct Recorder {
-    log: LogWriter,
-    log_every: Decimator,
-    animation: Option<(PathBuf, Decimator, Vec<LogFrame>)>,
-    last_logged_ns: Option<u64>,
-}
-
-impl Recorder {
-    fn record(&mut self, run: &Run, last: bool) -> Result<(), CliError> {
-        let t = run.time_ns();
-        let to_log = if last {
-            self.last_logged_ns != Some(t)
-        } else {
-            self.log_every.keep(t)
-        };
-        let to_animation = match &mut self.animation {
-            Some((_, every, frames)) => {
-                if last {
-                    frames.last().is_none_or(|f| f.time_ns != t)
-                } else {
-                    every.keep(t)
-                }
-            }
-            None => false,
-        };
-        if !(to_log || to_animation) {
-            return Ok(());
-        }
-        let frame = run.frame();
-        if to_log {
-            self.log
-                .write_frame(&frame)
-                .map_err(|e| CliError::Failed(e.to_string()))?;
-            self.last_logged_ns = Some(t);
-        }
-        if to_animation && let Some((_, _, frames)) = &mut self.animation {
-            frames.push(frame);
-        }
-        Ok(())
-    }
-}
-
 /// Refuses an animation path that exists (without --force) or cannot be written, before
 /// the run starts.
 fn check_writable(path: &Path, force: bool) -> Result<(), CliError> {
@@ -429,30 +385,14 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
     let log = LogWriter::create(&args.out, &config, args.force)
         .map_err(|e| CliError::BadInput(format!("--out: {e}")))?;
     let stop = interrupt_flag().map_err(|e| CliError::Failed(e.to_string()))?;
-    let mut recorder = Recorder {
+    let mut recorder = Recorder::new(
         log,
-        log_every: Decimator::from_rate_hz(config.run.log_rate_hz),
-        animation: args
-            .animate
-            .clone()
-            .map(|p| (p, Decimator::from_rate_hz(ANIMATE_RATE_HZ), Vec::new())),
-        last_logged_ns: None,
-    };
+        config.run.log_rate_hz,
+        args.animate.as_ref().map(|_| ANIMATE_RATE_HZ),
+    );
     let bar = progress_bar(args, sim.target_regrasps());
     let started = Instant::now();
-    let mut steps = 0_u64;
-    let mut interrupted = false;
-    loop {
-        recorder.record(&sim, false)?;
-        if sim.stop().is_some() {
-            break;
-        }
-        if stop.load(Ordering::Relaxed) {
-            interrupted = true;
-            break;
-        }
-        sim.step();
-        steps += 1;
+    let interrupted = drive(&mut sim, Some(&mut recorder), &stop, |sim, steps| {
         if steps.is_multiple_of(PROGRESS_EVERY) {
             let wall = started.elapsed().as_secs_f64();
             bar.set_position(sim.regrasps() as u64);
@@ -463,16 +403,15 @@ pub fn run(args: &SimArgs) -> Result<(), CliError> {
                 if wall > 0.0 { sim.time_s() / wall } else { 0.0 }
             ));
         }
-    }
-    recorder.record(&sim, true)?;
+    })
+    .map_err(|e| CliError::Failed(e.to_string()))?;
     bar.finish_and_clear();
     let summary = sim.summary(started.elapsed().as_secs_f64(), interrupted);
-    let Recorder { log, animation, .. } = recorder;
-    let stats = log
+    let (stats, animation) = recorder
         .finish(&summary)
         .map_err(|e| CliError::Failed(e.to_string()))?;
-    if let Some((path, _, frames)) = animation {
-        write_svg(&path, &frames, &AnimateOptions::default(), args.force)
+    if let (Some(path), Some(frames)) = (&args.animate, animation) {
+        write_svg(path, &frames, &AnimateOptions::default(), args.force)
             .map_err(|e| CliError::Failed(format!("--animate: {e}")))?;
     }
     report(args, &summary, stats.frames)?;

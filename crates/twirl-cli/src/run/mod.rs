@@ -1,5 +1,6 @@
 //! `twirl sim` as a library: the run's configuration ([`config`]), the simulator built from
-//! it ([`Run`]), its state as log frames ([`frame_of`]) and its summary ([`summary`]).
+//! it ([`Run`]), its state as log frames ([`frame_of`]), the loop that steps it to its end
+//! and records it ([`recorder`]) and its summary ([`summary`]).
 //!
 //! ```no_run
 //! use twirl_cli::run::{Run, config::RunConfig};
@@ -15,6 +16,7 @@
 
 pub mod config;
 pub mod frame_of;
+pub mod recorder;
 pub mod summary;
 pub mod timed;
 
