@@ -142,7 +142,7 @@ impl RunConfig {
 }
 
 /// One line from a TOML error: the field path and line where the parser knows them.
-fn toml_message(e: &toml::de::Error, text: &str) -> String {
+pub(crate) fn toml_message(e: &toml::de::Error, text: &str) -> String {
     let what = e.message().replace(['\n', '\r'], " ");
     match e.span() {
         Some(span) => {
