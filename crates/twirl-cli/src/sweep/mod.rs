@@ -18,6 +18,10 @@
 //! ```
 
 pub mod draw;
+pub mod execute;
 pub mod plan;
+pub mod shard;
+pub mod sidecar;
 pub mod spec;
+pub mod table;
 pub mod toml_path;

@@ -160,6 +160,31 @@ impl Spec {
 
     /// Parses spec `text` from `source`, a base file being read relative to `dir`.
     pub fn parse(text: &str, source: &str, dir: &Path) -> Result<Self, SpecError> {
+        Self::parse_with(text, source, &|given| {
+            let path = dir.join(given);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            Ok((path.display().to_string(), text))
+        })
+    }
+
+    /// The spec a results directory's sidecar holds, with the base file's text it kept.
+    pub fn from_sidecar(sidecar: &super::sidecar::Sidecar) -> Result<Self, SpecError> {
+        Self::parse_with(&sidecar.spec, &sidecar.spec_file, &|given| {
+            let text = sidecar
+                .base
+                .clone()
+                .ok_or("the sidecar holds no base file")?;
+            Ok((given.display().to_string(), text))
+        })
+    }
+
+    /// Parses `text`, `read_base` giving a base file's name for errors and its text.
+    fn parse_with(
+        text: &str,
+        source: &str,
+        read_base: &dyn Fn(&Path) -> Result<(String, String), String>,
+    ) -> Result<Self, SpecError> {
         let error = |message: String| SpecError(format!("{source}: {message}"));
         let file: SpecFile = toml::from_str(text).map_err(|e| error(toml_message(&e, text)))?;
         let sweep = file.sweep;
@@ -174,14 +199,8 @@ impl Spec {
         }
         let (base, mut config) = match &sweep.base {
             Some(given) => {
-                let path = dir.join(given);
-                let shown = path.display().to_string();
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    error(format!(
-                        "sweep.base = {}: cannot read {shown}: {e}",
-                        given.display()
-                    ))
-                })?;
+                let (shown, text) = read_base(given)
+                    .map_err(|e| error(format!("sweep.base = {}: {e}", given.display())))?;
                 RunConfig::from_toml(&text, &shown).map_err(|e| SpecError(e.to_string()))?;
                 let tree: Table = toml::from_str(&text)
                     .map_err(|e| SpecError(format!("{shown}: {}", toml_message(&e, &text))))?;
