@@ -5,8 +5,8 @@
 //! its values ([`draw`]); [`plan`] draws and checks every trial before any runs;
 //! [`shard`] picks a batch job's slice; [`execute`] runs the trials on every core, each
 //! appending its row to the [`table`] as it finishes; [`sidecar`] says which spec and
-//! which twirl made them; [`report`] and [`plots`] summarise them; [`merge`] joins the
-//! shards of a batch job.
+//! which twirl made them; [`report`] and [`plots`] summarise them, in the [`results`]
+//! directory; [`merge`] joins the shards of a batch job.
 //!
 //! ```no_run
 //! use std::path::Path;
@@ -19,7 +19,11 @@
 
 pub mod draw;
 pub mod execute;
+pub mod merge;
 pub mod plan;
+pub mod plots;
+pub mod report;
+pub mod results;
 pub mod shard;
 pub mod sidecar;
 pub mod spec;

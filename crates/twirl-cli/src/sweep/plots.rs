@@ -1,0 +1,220 @@
+//! SVG plots of a [`Report`], one file per swept column: the success rate, the
+//! half-revolutions (median bar, quartiles as a line) and the failure modes stacked, each
+//! against the column's values or bins.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use plotters::coord::ranged1d::SegmentValue;
+use plotters::prelude::*;
+
+use super::report::{ColumnReport, Report};
+use crate::output::OutputFile;
+
+const WIDTH: u32 = 900;
+const PANEL_HEIGHT: u32 = 300;
+
+/// The colours of the failure modes, in the report's order (most frequent first).
+const MODE_COLOURS: [RGBColor; 7] = [
+    RGBColor(214, 39, 40),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+];
+const BAR: RGBColor = RGBColor(31, 119, 180);
+
+fn drawing<E: std::fmt::Display>(e: E) -> String {
+    format!("drawing the plot: {e}")
+}
+
+/// The file name of `column`'s plot: `sim.hand.friction[1]` gives `sim.hand.friction-1.svg`.
+pub fn file_name(column: &str) -> String {
+    let name: String = column
+        .chars()
+        .filter(|c| *c != ']')
+        .map(|c| match c {
+            '[' => '-',
+            c if c.is_ascii_alphanumeric() || "._-".contains(c) => c,
+            _ => '_',
+        })
+        .collect();
+    format!("{name}.svg")
+}
+
+/// Renders one column's plot as an SVG document.
+pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> {
+    let n = column.bins.len() as i32;
+    let labels: Vec<String> = column.bins.iter().map(|b| b.bin.to_string()).collect();
+    let label = |v: &SegmentValue<i32>| match v {
+        SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
+            labels.get(*i as usize).cloned().unwrap_or_default()
+        }
+        SegmentValue::Last => String::new(),
+    };
+    let mut svg = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut svg, (WIDTH, 3 * PANEL_HEIGHT + 40)).into_drawing_area();
+        root.fill(&WHITE).map_err(drawing)?;
+        let root = root
+            .titled(
+                &format!(
+                    "{}: {} trials, cap {} regrasps",
+                    column.column, report.recorded, report.max_regrasps
+                ),
+                ("sans-serif", 20),
+            )
+            .map_err(drawing)?;
+        let panels = root.split_evenly((3, 1));
+        let bar = |i: i32, lo: f64, hi: f64, colour: RGBColor| {
+            Rectangle::new(
+                [
+                    (SegmentValue::Exact(i), lo),
+                    (SegmentValue::Exact(i + 1), hi),
+                ],
+                colour.mix(0.8).filled(),
+            )
+        };
+
+        let mut success = ChartBuilder::on(&panels[0])
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0..n).into_segmented(), 0.0..100.0)
+            .map_err(drawing)?;
+        success
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_label_formatter(&label)
+            .y_desc("success (censored), %")
+            .draw()
+            .map_err(drawing)?;
+        success
+            .draw_series(
+                column
+                    .bins
+                    .iter()
+                    .enumerate()
+                    .map(|(i, b)| bar(i as i32, 0.0, b.success_percent().unwrap_or(0.0), BAR)),
+            )
+            .map_err(drawing)?;
+
+        let top = column
+            .bins
+            .iter()
+            .filter_map(|b| b.quartiles.map(|q| q.1))
+            .fold(1.0, f64::max)
+            * 1.1;
+        let mut half = ChartBuilder::on(&panels[1])
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0..n).into_segmented(), 0.0..top)
+            .map_err(drawing)?;
+        half.configure_mesh()
+            .disable_x_mesh()
+            .x_label_formatter(&label)
+            .y_desc("half-revolutions (median, quartiles)")
+            .draw()
+            .map_err(drawing)?;
+        half.draw_series(column.bins.iter().enumerate().filter_map(|(i, b)| {
+            b.median_half_revolutions
+                .map(|m| bar(i as i32, 0.0, m, BAR))
+        }))
+        .map_err(drawing)?;
+        half.draw_series(column.bins.iter().enumerate().filter_map(|(i, b)| {
+            b.quartiles.map(|(lo, hi)| {
+                PathElement::new(
+                    [
+                        (SegmentValue::CenterOf(i as i32), lo),
+                        (SegmentValue::CenterOf(i as i32), hi),
+                    ],
+                    BLACK.stroke_width(2),
+                )
+            })
+        }))
+        .map_err(drawing)?;
+
+        let mut modes = ChartBuilder::on(&panels[2])
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0..n).into_segmented(), 0.0..100.0)
+            .map_err(drawing)?;
+        modes
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_label_formatter(&label)
+            .x_desc(column.column.as_str())
+            .y_desc("failed, by mode, %")
+            .draw()
+            .map_err(drawing)?;
+        let mut below = vec![0.0; column.bins.len()];
+        for (m, mode) in report.failure_modes().iter().enumerate() {
+            let colour = MODE_COLOURS[m % MODE_COLOURS.len()];
+            let bars: Vec<_> = column
+                .bins
+                .iter()
+                .enumerate()
+                .map(|(i, b)| {
+                    let share = match b.trials {
+                        0 => 0.0,
+                        t => 100.0 * *b.failures.get(mode).unwrap_or(&0) as f64 / t as f64,
+                    };
+                    let r = bar(i as i32, below[i], below[i] + share, colour);
+                    below[i] += share;
+                    r
+                })
+                .collect();
+            modes
+                .draw_series(bars)
+                .map_err(drawing)?
+                .label(mode.as_str())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 10, y + 5)], colour.filled())
+                });
+        }
+        if !report.failure_modes().is_empty() {
+            modes
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(drawing)?;
+        }
+        root.present().map_err(drawing)?;
+    }
+    Ok(svg)
+}
+
+/// Writes every column's plot into `dir`; gives the files written.
+pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    for column in &report.columns {
+        let svg = render(report, column)?;
+        let path = dir.join(file_name(&column.column));
+        let mut output = OutputFile::create(&path, true).map_err(|e| e.to_string())?;
+        output
+            .file_mut()
+            .write_all(svg.as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(output.persist().map_err(|e| e.to_string())?);
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_names_keep_the_path_readable() {
+        assert_eq!(file_name("sim.hand.friction[1]"), "sim.hand.friction-1.svg");
+        assert_eq!(file_name("gait.kind"), "gait.kind.svg");
+    }
+}
