@@ -35,6 +35,11 @@ enum Command {
     /// Summarise a log written by `twirl sim`: its channels, message counts,
     /// simulated duration and the run's summary.
     Info(commands::info::InfoArgs),
+    /// Run many simulations over a grid or random draws of the configuration's fields,
+    /// on every core or as a batch job's shards, to measure how robust the twirl is
+    /// (`twirl sweep --example` prints a spec to start from); `twirl sweep merge` joins
+    /// the shards.
+    Sweep(Box<commands::sweep::SweepArgs>),
     /// Draw the paper's Figure 4-2 or 4-3 (section 4, eqs 21-22): the force
     /// a cylindrical fingertip actually applies when the contact is not
     /// where the servo assumes.
@@ -49,6 +54,7 @@ fn main() -> ExitCode {
         Command::Statics(args) => commands::statics::run(&args),
         Command::Info(args) => commands::info::run(&args),
         Command::Errors(args) => commands::errors::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,3 +5,4 @@ pub mod errors;
 pub mod info;
 pub mod sim;
 pub mod statics;
+pub mod sweep;
