@@ -27,6 +27,10 @@ const SET_BY_THE_SWEEP: [(&str, &str); 3] = [
     ("sim.seed", "each trial's seed sets it"),
 ];
 
+/// Reads a spec's base file: from its name as the spec gives it, the name to show in
+/// errors and its text.
+type ReadBase<'a> = dyn Fn(&Path) -> Result<(String, String), String> + 'a;
+
 /// A spec that cannot be used: where, and what is wrong, naming the field and the value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpecError(pub String);
@@ -180,11 +184,7 @@ impl Spec {
     }
 
     /// Parses `text`, `read_base` giving a base file's name for errors and its text.
-    fn parse_with(
-        text: &str,
-        source: &str,
-        read_base: &dyn Fn(&Path) -> Result<(String, String), String>,
-    ) -> Result<Self, SpecError> {
+    fn parse_with(text: &str, source: &str, read_base: &ReadBase<'_>) -> Result<Self, SpecError> {
         let error = |message: String| SpecError(format!("{source}: {message}"));
         let file: SpecFile = toml::from_str(text).map_err(|e| error(toml_message(&e, text)))?;
         let sweep = file.sweep;
