@@ -89,7 +89,11 @@ pub fn run_trial(
         return Ok(None);
     }
     let summary = run.summary(started.elapsed().as_secs_f64(), false);
-    let outcome = Outcome::of(&summary);
+    let outcome = Outcome::of(
+        &summary,
+        trial.config.run.regrasps,
+        trial.config.run.duration_s,
+    );
     let keep = match options.keep_logs {
         KeepLogs::None => false,
         KeepLogs::Failed => !outcome.censored,

@@ -34,6 +34,10 @@ pub const OUTCOME_COLUMNS: [&str; 10] = [
 /// The failure mode of a trial whose scene the simulator refused (for its seed).
 pub const REFUSED: &str = "refused";
 
+/// The failure mode of a trial that ran out of simulated time before its cap, without a
+/// failure of the simulator's: too slow a gait is not a twirl that lasts.
+pub const TIMEOUT: &str = "timeout";
+
 /// How a trial ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
@@ -60,17 +64,36 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    /// The outcome of a finished run.
-    pub fn of(summary: &RunSummary) -> Self {
+    /// The outcome of a finished run whose cap was `cap` regrasps in `duration_s` of
+    /// simulated time. Censored only when it reached the cap; a run that used up its
+    /// time first, without failing, failed by [`TIMEOUT`].
+    pub fn of(summary: &RunSummary, cap: u32, duration_s: f64) -> Self {
+        let completed = summary.regrasps_completed as u32;
+        let (failure, failure_time_s, failure_detail) = match &summary.failure {
+            Some(mode) => (
+                Some(mode.clone()),
+                summary.failure_time_s,
+                summary.failure_detail.clone(),
+            ),
+            None if completed < cap => (
+                Some(TIMEOUT.to_owned()),
+                Some(summary.sim_seconds),
+                Some(format!(
+                    "{completed} of {cap} regrasps in the {duration_s} s of simulated time \
+                     allowed (raise [config.run] duration_s for a slower gait)"
+                )),
+            ),
+            None => (None, None, None),
+        };
         Self {
-            regrasps_completed: summary.regrasps_completed as u32,
+            regrasps_completed: completed,
             half_revolutions: summary.half_revolutions,
-            censored: summary.failure.is_none(),
+            censored: failure.is_none(),
             rotation_deg: summary.rotation_deg,
             translation_per_revolution_mm: summary.translation_per_revolution_mm,
-            failure: summary.failure.clone(),
-            failure_time_s: summary.failure_time_s,
-            failure_detail: summary.failure_detail.clone(),
+            failure,
+            failure_time_s,
+            failure_detail,
             sim_seconds: summary.sim_seconds,
             wall_seconds: summary.wall_seconds,
         }
@@ -381,6 +404,52 @@ mod tests {
         assert_eq!(
             sorted.iter().map(|r| r.trial).collect::<Vec<_>>(),
             [1, 4, 7]
+        );
+    }
+
+    fn summary(regrasps: usize, failure: Option<&str>) -> RunSummary {
+        RunSummary {
+            regrasps_completed: regrasps,
+            rotation_deg: 60.0 * regrasps as f64,
+            half_revolutions: regrasps as u32 / 3,
+            per_regrasp_deg: vec![60.0; regrasps],
+            predicted_slip_deg: vec![None; regrasps],
+            measured_slip_deg: vec![0.0; regrasps],
+            net_slip_mm: 0.5,
+            failure: failure.map(str::to_owned),
+            failure_detail: failure.map(|_| "thumb off the face".to_owned()),
+            failure_time_s: failure.map(|_| 3.25),
+            sim_seconds: 15.0,
+            wall_seconds: 2.0,
+            steps_per_second: 7500.0,
+            real_time_factor: 7.5,
+            translation_per_revolution_mm: None,
+            steps: 15_000,
+            interrupted: false,
+            regrasps: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn only_a_trial_at_its_cap_is_censored_and_one_out_of_time_is_a_timeout() {
+        let capped = Outcome::of(&summary(6, None), 6, 15.0);
+        assert!(capped.censored && capped.failure.is_none());
+        assert_eq!(capped.failure_time_s, None);
+        let failed = Outcome::of(&summary(2, Some("dropped")), 6, 15.0);
+        assert!(!failed.censored);
+        assert_eq!(failed.failure.as_deref(), Some("dropped"));
+        assert_eq!(failed.failure_time_s, Some(3.25));
+        // No failure, but 4 of 6 regrasps when the 15 s ran out.
+        let slow = Outcome::of(&summary(4, None), 6, 15.0);
+        assert!(!slow.censored);
+        assert_eq!(slow.failure.as_deref(), Some(TIMEOUT));
+        assert_eq!(slow.failure_time_s, Some(15.0));
+        assert!(
+            slow.failure_detail
+                .as_deref()
+                .unwrap()
+                .starts_with("4 of 6 regrasps in the 15 s"),
+            "{slow:?}"
         );
     }
 
