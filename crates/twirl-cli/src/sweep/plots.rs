@@ -47,6 +47,17 @@ pub fn file_name(column: &str) -> String {
 /// Renders one column's plot as an SVG document.
 pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> {
     let n = column.bins.len() as i32;
+    // plotters' integer range a..b holds b too, and its segmented axis one more slot after
+    // it: 0..n-1 gives the n bins n slots, the last bar ending at the axis' end. (A single
+    // bin gets 0..1, and the left half.)
+    let last = (n - 1).max(1);
+    let end = move |i: i32| {
+        if n >= 2 && i == n - 1 {
+            SegmentValue::Last
+        } else {
+            SegmentValue::Exact(i + 1)
+        }
+    };
     let labels: Vec<String> = column.bins.iter().map(|b| b.bin.to_string()).collect();
     let label = |v: &SegmentValue<i32>| match v {
         SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
@@ -71,10 +82,7 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
         let panels = root.split_evenly((3, 1));
         let bar = |i: i32, lo: f64, hi: f64, colour: RGBColor| {
             Rectangle::new(
-                [
-                    (SegmentValue::Exact(i), lo),
-                    (SegmentValue::Exact(i + 1), hi),
-                ],
+                [(SegmentValue::Exact(i), lo), (end(i), hi)],
                 colour.mix(0.8).filled(),
             )
         };
@@ -83,7 +91,7 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
             .margin(10)
             .x_label_area_size(30)
             .y_label_area_size(60)
-            .build_cartesian_2d((0..n).into_segmented(), 0.0..100.0)
+            .build_cartesian_2d((0..last).into_segmented(), 0.0..100.0)
             .map_err(drawing)?;
         success
             .configure_mesh()
@@ -112,7 +120,7 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
             .margin(10)
             .x_label_area_size(30)
             .y_label_area_size(60)
-            .build_cartesian_2d((0..n).into_segmented(), 0.0..top)
+            .build_cartesian_2d((0..last).into_segmented(), 0.0..top)
             .map_err(drawing)?;
         half.configure_mesh()
             .disable_x_mesh()
@@ -140,9 +148,9 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
 
         let mut modes = ChartBuilder::on(&panels[2])
             .margin(10)
-            .x_label_area_size(30)
+            .x_label_area_size(48)
             .y_label_area_size(60)
-            .build_cartesian_2d((0..n).into_segmented(), 0.0..100.0)
+            .build_cartesian_2d((0..last).into_segmented(), 0.0..100.0)
             .map_err(drawing)?;
         modes
             .configure_mesh()
@@ -211,6 +219,82 @@ pub fn write_all(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    use std::path::Path;
+
+    use super::super::spec::Spec;
+    use super::super::table::{Outcome, Row};
+
+    fn report(values: &[&str]) -> Report {
+        let list = values.join(", ");
+        let spec = Spec::parse(
+            &format!("[[param]]\nfield = \"sim.bar.mass_kg\"\nvalues = [{list}]\n"),
+            "s.toml",
+            Path::new("."),
+        )
+        .unwrap();
+        let rows: Vec<Row> = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| Row {
+                trial: i as u64,
+                seed: 1,
+                values: vec![v.to_string()],
+                outcome: Outcome {
+                    regrasps_completed: 3,
+                    half_revolutions: 1,
+                    censored: i != 0,
+                    rotation_deg: 180.0,
+                    translation_per_revolution_mm: None,
+                    failure: (i == 0).then(|| "dropped".to_owned()),
+                    failure_time_s: None,
+                    failure_detail: None,
+                    sim_seconds: 3.0,
+                    wall_seconds: 1.0,
+                },
+            })
+            .collect();
+        Report::new(&spec, rows.len() as u64, &rows)
+    }
+
+    /// The right edges of the bars of `colour` and of the mesh lines, pixels.
+    fn right_edges(svg: &str, colour: &str) -> (Vec<i64>, i64) {
+        let attr = |tag: &str, name: &str| -> i64 {
+            let at = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            tag[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        let bars = svg
+            .split('<')
+            .filter(|t| t.starts_with("rect") && t.contains(&format!("fill=\"{colour}\"")))
+            .map(|t| attr(t, "x") + attr(t, "width"))
+            .collect();
+        let mesh = svg
+            .split('<')
+            .filter(|t| t.starts_with("line"))
+            .map(|t| attr(t, "x2"))
+            .max()
+            .unwrap();
+        (bars, mesh)
+    }
+
+    #[test]
+    fn the_bars_fill_the_axis_one_slot_a_value() {
+        for values in [
+            &["0.05", "0.1"][..],
+            &["0.05", "0.1", "0.2", "0.3", "0.4"][..],
+        ] {
+            let report = report(values);
+            let svg = render(&report, &report.columns[0]).unwrap();
+            let (bars, axis_end) = right_edges(&svg, "#1F77B4");
+            // The last value's bar ends where the axis does: no empty slot after it.
+            assert!(bars.len() >= values.len(), "{bars:?}");
+            let widest = *bars.iter().max().unwrap();
+            assert!((widest - axis_end).abs() <= 1, "{widest} {axis_end}");
+            for label in values {
+                assert!(svg.contains(&format!("\n{label}\n")), "{label}");
+            }
+        }
+    }
 
     #[test]
     fn file_names_keep_the_path_readable() {
