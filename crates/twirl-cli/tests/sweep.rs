@@ -91,6 +91,12 @@ fn a_sweep_records_every_trial_and_its_provenance_and_a_rerun_runs_none() {
         stdout.contains("sim.hand.friction  trials  success"),
         "{stdout}"
     );
+    // Without a terminal, a progress line stands for the bar.
+    let stderr = String::from_utf8(run.stderr).unwrap();
+    assert!(
+        stderr.contains("trials 4/4 done, 0 failed so far, "),
+        "{stderr}"
+    );
     let rows = rows(&out);
     assert_eq!(
         rows.iter().map(|r| r.trial).collect::<Vec<_>>(),
@@ -413,6 +419,20 @@ fn shards_from_flags_and_batch_environments_merge_into_one_machines_rows() {
     merge(
         &[&shard(0), &dir.join("other-1")],
         &["is of another spec than"],
+    );
+    // Shard 1 as another twirl build would have made it: its rows could differ.
+    let rebuilt = dir.join("rebuilt-1");
+    std::fs::create_dir_all(&rebuilt).unwrap();
+    std::fs::copy(shard(1).join("trials.csv"), rebuilt.join("trials.csv")).unwrap();
+    let mut sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shard(1).join("sweep.json")).unwrap())
+            .unwrap();
+    sidecar["commit"] = "0123456789abcdef0123456789abcdef01234567".into();
+    sidecar["dirty"] = "false".into();
+    std::fs::write(rebuilt.join("sweep.json"), sidecar.to_string()).unwrap();
+    merge(
+        &[&shard(0), &rebuilt, &shard(2)],
+        &["was made by twirl 0123456789abcdef0123456789abcdef01234567,"],
     );
 }
 

@@ -4,11 +4,12 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{HumanDuration, ProgressBar, ProgressStyle};
 use twirl_cli::log::interrupt_flag;
 use twirl_cli::sweep::execute::{KeepLogs, Options, execute};
 use twirl_cli::sweep::merge::merge;
@@ -143,10 +144,14 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         to_run.len()
     );
     let interrupt = interrupt_flag().map_err(|e| CliError::Failed(e.to_string()))?;
-    let bar = progress_bar(to_run.len());
+    let terminal = std::io::stderr().is_terminal();
+    let bar = progress_bar(to_run.len(), terminal);
     let failed = AtomicUsize::new(recorded.iter().filter(|r| !r.outcome.censored).count());
     let ran = AtomicUsize::new(0);
     let started = Instant::now();
+    // Without a terminal (a batch job's output file), a line at most every
+    // PROGRESS_LINE_EVERY and one at the end stand for the bar.
+    let last_line = Mutex::new(started);
     let options = Options {
         jobs,
         keep_logs: args.keep_logs.unwrap_or_default(),
@@ -158,16 +163,31 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         }
         let ran = ran.fetch_add(1, Ordering::Relaxed) + 1;
         let minutes = started.elapsed().as_secs_f64() / 60.0;
+        let per_minute = if minutes > 0.0 {
+            ran as f64 / minutes
+        } else {
+            0.0
+        };
+        let failed = failed.load(Ordering::Relaxed);
         bar.inc(1);
         bar.set_message(format!(
-            "{} failed so far, {:.1} trials/min",
-            failed.load(Ordering::Relaxed),
-            if minutes > 0.0 {
-                ran as f64 / minutes
-            } else {
-                0.0
-            }
+            "{failed} failed so far, {per_minute:.1} trials/min"
         ));
+        if terminal {
+            return;
+        }
+        let Ok(mut last) = last_line.lock() else {
+            return;
+        };
+        if ran == to_run.len() || last.elapsed() >= PROGRESS_LINE_EVERY {
+            *last = Instant::now();
+            let left = (to_run.len() - ran) as f64 / per_minute.max(f64::MIN_POSITIVE) * 60.0;
+            eprintln!(
+                "trials {ran}/{} done, {failed} failed so far, {per_minute:.1} trials/min, {} left",
+                to_run.len(),
+                HumanDuration(Duration::from_secs_f64(left.min(1e9)))
+            );
+        }
     })
     .map_err(CliError::Failed)?;
     bar.finish_and_clear();
@@ -218,8 +238,11 @@ fn shard(args: &SweepArgs, spec: &Spec) -> Result<Option<Shard>, CliError> {
     }
 }
 
-fn progress_bar(trials: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
+/// How often a sweep without a terminal prints its progress line.
+const PROGRESS_LINE_EVERY: Duration = Duration::from_secs(60);
+
+fn progress_bar(trials: usize, terminal: bool) -> ProgressBar {
+    if !terminal {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(trials as u64);
