@@ -212,6 +212,20 @@ impl Spec {
             }
             None => (None, Table::new()),
         };
+        // The cap and the trial seed would overwrite these without a word.
+        for (field, why) in SET_BY_THE_SWEEP
+            .iter()
+            .filter(|(f, _)| *f != "run.duration_s")
+        {
+            if let Some(value) = TomlPath::parse(field)
+                .ok()
+                .and_then(|path| path.get(&file.config).cloned())
+            {
+                return Err(error(format!(
+                    "[config]: {field} = {value}: {why}, not [config]"
+                )));
+            }
+        }
         merge(&mut config, file.config);
         Value::Table(config.clone())
             .try_into::<RunConfig>()
@@ -405,6 +419,14 @@ mod tests {
             (
                 "[sweep]\nrepeat = 2\n",
                 "s.toml: line 2: unknown field `repeat`",
+            ),
+            (
+                "[config.run]\nregrasps = 6\n",
+                "s.toml: [config]: run.regrasps = 6: sweep.max_regrasps sets it, not [config]",
+            ),
+            (
+                "[config.sim]\nseed = 3\n",
+                "s.toml: [config]: sim.seed = 3: each trial's seed sets it, not [config]",
             ),
             (
                 "[sweep]\nbase = \"no/such.toml\"\n",
