@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
 use twirl_cli::sweep::plan::plan;
 use twirl_cli::sweep::spec::Spec;
 
@@ -70,6 +70,9 @@ fn bench(c: &mut Criterion) {
     let dir = setup();
     let mut group = c.benchmark_group("sweep throughput, 6-regrasp trials");
     group.throughput(Throughput::Elements(TRIALS));
+    // Seconds an iteration: the same iterations in every sample, as criterion advises
+    // for long benchmarks, so 10 samples take 10 iterations, not 55.
+    group.sampling_mode(SamplingMode::Flat);
     group.sample_size(10);
     group.warm_up_time(Duration::from_secs(1));
     group.measurement_time(Duration::from_secs(20));
