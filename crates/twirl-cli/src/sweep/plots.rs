@@ -58,7 +58,12 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
             SegmentValue::Exact(i + 1)
         }
     };
-    let labels: Vec<String> = column.bins.iter().map(|b| b.bin.to_string()).collect();
+    // Each value with its trials: a bin without any reads 0 like a bin that all failed.
+    let labels: Vec<String> = column
+        .bins
+        .iter()
+        .map(|b| format!("{} (n = {})", b.bin, b.trials))
+        .collect();
     let label = |v: &SegmentValue<i32>| match v {
         SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
             labels.get(*i as usize).cloned().unwrap_or_default()
@@ -291,7 +296,7 @@ mod tests {
             let widest = *bars.iter().max().unwrap();
             assert!((widest - axis_end).abs() <= 1, "{widest} {axis_end}");
             for label in values {
-                assert!(svg.contains(&format!("\n{label}\n")), "{label}");
+                assert!(svg.contains(&format!("\n{label} (n = 1)\n")), "{label}");
             }
         }
     }
