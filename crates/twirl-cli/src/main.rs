@@ -39,6 +39,11 @@ enum Command {
     /// Layouts, Import from file): the 3D scene, force and friction angles, the gait,
     /// commanded against measured force, servo timing.
     Layout(commands::layout::LayoutArgs),
+    /// Run many simulations over a grid or random draws of the configuration's fields,
+    /// on every core or as a batch job's shards, to measure how robust the twirl is
+    /// (`twirl sweep --example` prints a spec to start from); `twirl sweep merge` joins
+    /// the shards.
+    Sweep(Box<commands::sweep::SweepArgs>),
     /// Draw the paper's Figure 4-2 or 4-3 (section 4, eqs 21-22): the force
     /// a cylindrical fingertip actually applies when the contact is not
     /// where the servo assumes.
@@ -54,6 +59,7 @@ fn main() -> ExitCode {
         Command::Info(args) => commands::info::run(&args),
         Command::Layout(args) => commands::layout::run(&args),
         Command::Errors(args) => commands::errors::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,3 +6,4 @@ pub mod info;
 pub mod layout;
 pub mod sim;
 pub mod statics;
+pub mod sweep;
