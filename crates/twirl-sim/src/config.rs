@@ -135,7 +135,10 @@ pub struct HandConfig {
     /// friction, the bar can yaw). The planar layout has only the line.
     pub fingertip_shape: crate::scene::FingertipShape,
     /// Centre distance of the two fingers sharing a face in the nominal
-    /// grasp, m. Planar default 10.5 mm: the gait's pattern repeats only
+    /// grasp (the sweep gait's; `twirl sim`'s paper gait gives
+    /// [`HandConfig::contacts`] its own pattern, from
+    /// [`crate::gait_choice::paper_contacts`]), m. Planar default 10.5 mm:
+    /// the sweep gait's pattern repeats only
     /// if the pair's spacing equals what the contacts creep apart in one
     /// regrasp (about 5 mm each, measured), and 12 mm put the landing
     /// finger on the face's corner. The Stanford/JPL layout keeps 12 mm;

@@ -132,6 +132,19 @@ pub fn paper_contacts(
 ) -> Result<[ContactPlacement; 3], ConfigError> {
     let top = section.face_facing([0.0, -1.0]);
     let bottom = section.face_facing([0.0, 1.0]);
+    let (nt, nb) = (
+        section.face(top).inward_normal,
+        section.face(bottom).inward_normal,
+    );
+    if nt[0] * nb[0] + nt[1] * nb[1] > -0.999 {
+        return Err(ConfigError::new(
+            "bar.shape",
+            format!("a section of {} faces, none parallel", section.face_count()),
+            "the paper gait hands one pair of parallel faces from finger to finger (the \
+             thumb alone on one, fingers 1 and 2 on the other): this bar has none; use \
+             gait.kind = \"sweep\"",
+        ));
+    }
     // Along each face's own direction (counter-clockwise about the bar):
     // -x on the top face, +x on the bottom one.
     let at = |face: usize, x: f32| {

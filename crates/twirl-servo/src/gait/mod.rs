@@ -68,11 +68,11 @@
 //!   from one regrasp to the next.
 //!
 //! What moves the bar, measured in twirl-sim (planar, 40 mm hexagon, r_f
-//! 5 mm, mu 0.5; README): about 92 % of each regrasp's turn comes from the
-//! roll, 1 to 6 degrees from the slip, a degree or two from the landing.
-//! The paper's hand managed "about 3 half revolutions"; this one turns 5 to
-//! 14 regrasps before a finger meets a corner or the bar wanders off
-//! (README's robustness section has the distribution).
+//! 5 mm, mu 0.5; README, "What moves the bar"): 93-97 % of each regrasp's
+//! turn comes from the roll, 3-8 % from the slip, a few degrees either way
+//! from the landing. The paper's hand managed "about 3 half revolutions";
+//! this one turns 5 to 8 regrasps before the travelling finger meets
+//! another finger's links or a corner.
 //!
 //! # The sweep gait ([`Gait`], the comparison)
 //!

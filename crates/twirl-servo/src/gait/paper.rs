@@ -382,7 +382,16 @@ impl PaperGait {
                 } else {
                     self.slow_for = 0.0;
                 }
-                if self.slow_for >= c.slip_settle_s || self.phase_time >= c.slip_max_time_s {
+                // The pusher slides toward Q: the slip ends before it reaches
+                // it, or the two fingertips would press on each other.
+                let gap = (senses.fingertips[self.roles.h] - senses.fingertips[self.roles.q])
+                    .norm()
+                    - 2.0 * c.fingertip_radius_m;
+                let closing = built && gap <= c.pusher_gap_m;
+                if closing
+                    || self.slow_for >= c.slip_settle_s
+                    || self.phase_time >= c.slip_max_time_s
+                {
                     let carried =
                         self.in_world_now(&self.start.centre, &senses.fingertips[self.roles.p]);
                     self.regrasp = self.regrasp.saturating_add(1);

@@ -99,6 +99,9 @@ pub struct PaperConfig {
     /// (its theta), N/m: 0 leaves F1 the paper's pure push toward the
     /// fixed finger, free to slide wherever the bar takes it.
     pub pusher_line_stiffness_n_per_m: f32,
+    /// The least gap between the pusher's fingertip and the disturbance
+    /// finger's, m: the slip ends there if it has not stopped by itself.
+    pub pusher_gap_m: f32,
     /// Stiffness of the fixed finger's world hold in the slip, N/m.
     pub fixed_stiffness_n_per_m: f32,
     /// Stiffness of a moving finger (H's travel, the roll), N/m.
@@ -170,6 +173,7 @@ impl Default for PaperConfig {
             wrist_damping_nms_per_rad: 5e-4,
             hold_stiffness_n_per_m: 800.0,
             pusher_line_stiffness_n_per_m: 800.0,
+            pusher_gap_m: 0.0005,
             fixed_stiffness_n_per_m: 2000.0,
             move_stiffness_n_per_m: 400.0,
             damping_ns_per_m: 2.0,
@@ -247,6 +251,7 @@ impl PaperConfig {
             ("settle_speed_m_per_s", self.settle_speed_m_per_s),
             ("disturbance_ramp_s", self.disturbance_ramp_s),
             ("slip_settle_s", self.slip_settle_s),
+            ("pusher_gap_m", self.pusher_gap_m),
             ("pivot_follow_band", self.pivot_follow_band),
         ];
         for (field, value) in non_negative {
