@@ -214,6 +214,26 @@ fn bad_flags_and_files_are_one_line_exit_2_and_write_nothing() {
             "paper gait",
         ],
     );
+    // The paper gait refuses a bar without parallel faces and a hand it cannot start on,
+    // saying why and what to use instead.
+    check(
+        sim(&["--shape", "tri"]),
+        &[
+            "sim.bar.shape = a section of 3 faces, none parallel",
+            "gait.kind = \"sweep\"",
+        ],
+    );
+    check(
+        sim(&[
+            "--mode",
+            "3d",
+            "--layout",
+            "stanford-jpl",
+            "--gait",
+            "paper",
+        ]),
+        &["gait.kind = paper", "planar layout"],
+    );
     check(
         sim(&["--finger-radius", "0.02", "--gait", "sweep"]),
         &["the defaults with --gait, --finger-radius: sim.hand.finger_spacing_m = 0.0105"],

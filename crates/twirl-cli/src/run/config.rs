@@ -345,7 +345,8 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "sim.hand.finger_spacing_m",
-        "Centre distance of the two fingers sharing a face in the first grasp, m.",
+        "Centre distance of the two fingers sharing a face in the first grasp, m (with \
+         sim.hand.contacts unset; the paper gait places its own pattern instead).",
     ),
     (
         "sim.hand.elbow",

@@ -311,7 +311,11 @@ mod tests {
                 .contains("would overlap")
         );
         // Fingertips 1 and 2 overlapping for every seed: the spacing is the spec's fault.
-        let s = spec("[[param]]\nfield = \"sim.hand.finger_spacing_m\"\nvalues = [0.012, 0.004]\n");
+        // (The spacing is the sweep gait's first grasp; the paper gait places its pattern.)
+        let s = spec(
+            "[config.gait]\nkind = \"sweep\"\n\
+             [[param]]\nfield = \"sim.hand.finger_spacing_m\"\nvalues = [0.012, 0.004]\n",
+        );
         let e = plan(&s).unwrap_err().0;
         assert!(
             e.starts_with("s.toml: trial 1 (sim.hand.finger_spacing_m = 0.004): "),

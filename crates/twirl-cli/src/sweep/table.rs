@@ -424,6 +424,8 @@ mod tests {
             steps_per_second: 7500.0,
             real_time_factor: 7.5,
             translation_per_revolution_mm: None,
+            max_excursion_mm: 1.0,
+            displacement_per_revolution_mm: Vec::new(),
             steps: 15_000,
             interrupted: false,
             regrasps: Vec::new(),
