@@ -1,7 +1,9 @@
-//! The paper gait's configuration: every number with its unit, default and
-//! why. The object-dependent ones (forces, landing offset, wrist rates,
-//! expected slip) are derived from the bar and the fingertips by the
-//! design in [`super::paper_design`]; the rest are tuning.
+//! The paper gait's configuration: every number with its unit and default.
+//! The geometry (pinch width, face length, r_f, the pivot's first place) is
+//! the bar's and the hand's: twirl-sim's `paper_config` fills it in from the
+//! scene. The forces, landing offset, leans and expected slip are the design
+//! for the 40 mm hexagon, r_f 5 mm, mu 0.5, reasoned in the module docs of
+//! [`super`]; the rest are tuning, measured to work in twirl-sim.
 
 use core::f32::consts::FRAC_PI_3;
 
@@ -143,8 +145,8 @@ pub struct PaperConfig {
 }
 
 impl Default for PaperConfig {
-    /// The design for the 40 mm hexagon, r_f 5 mm, mu 0.5
-    /// ([`super::paper_design`]).
+    /// The design for the 40 mm hexagon, r_f 5 mm, mu 0.5 (see the module
+    /// docs of [`super`]).
     fn default() -> Self {
         Self {
             orientation: Rotation3::identity(),
