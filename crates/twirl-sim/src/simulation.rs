@@ -292,8 +292,6 @@ impl<C: HandController> Simulation<C> {
         self.step_timed();
         // Every path counts, the one that ends in a failure included.
         self.wall_time_s += started.elapsed().as_secs_f64();
-        let moved = (self.scene.bar_pose().position - self.tracker.start()).norm();
-        self.max_excursion_m = self.max_excursion_m.max(moved);
     }
 
     fn step_timed(&mut self) {
@@ -313,6 +311,8 @@ impl<C: HandController> Simulation<C> {
         self.scene.step();
         let pose = self.scene.bar_pose();
         self.tracker.update(&pose);
+        let moved = (pose.position - self.tracker.start()).norm();
+        self.max_excursion_m = self.max_excursion_m.max(moved);
         let contacts = self.scene.contacts();
         self.record(&contacts);
         self.failure = self

@@ -95,7 +95,6 @@ pub struct PaperGait {
     disturbance_bias: Vector3<f32>,
     slow_for: f32,
     blends: [Option<Blend>; 3],
-    blend_time: [f32; 3],
     last: Option<[FingerSetpoint; 3]>,
     /// P's fingertip at the last tick, world, m.
     pivot_now: Vector3<f32>,
@@ -161,7 +160,6 @@ impl PaperGait {
             disturbance_bias: zero,
             slow_for: 0.0,
             blends: [None; 3],
-            blend_time: [0.0; 3],
             last: None,
             pivot_now: zero,
             home: zero,
@@ -293,9 +291,6 @@ impl PaperGait {
         }
         senses.validate()?;
         self.phase_time += dt_s;
-        for t in &mut self.blend_time {
-            *t += dt_s;
-        }
         for b in self.blends.iter_mut().flatten() {
             b.elapsed += dt_s;
         }
@@ -425,7 +420,6 @@ impl PaperGait {
                 Origin::ObjectCentre => x[f],
             };
             self.blends[f] = Blend::from_command(&last[f], &last_origin, &next[f].origin_at, &o);
-            self.blend_time[f] = 0.0;
         }
         Ok(())
     }

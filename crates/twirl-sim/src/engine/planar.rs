@@ -47,6 +47,16 @@ struct FingerBodies {
     link_colliders: [ColliderHandle; 2],
 }
 
+impl FingerBodies {
+    /// Every collider of the finger: the fingertip's, then links 1 and 2.
+    fn colliders(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
+        self.tip_colliders
+            .iter()
+            .chain(self.link_colliders.iter())
+            .copied()
+    }
+}
+
 /// The rapier2d world of a scene.
 pub(crate) struct PlanarWorld {
     world: PhysicsWorld,
@@ -183,17 +193,9 @@ impl PlanarWorld {
     /// Normal impulse, summed over the step's substeps and contact points,
     /// between any collider of finger `a` and any of finger `b`, N s.
     pub fn finger_pair_impulse(&self, a: usize, b: usize) -> f32 {
-        let colliders = |f: &FingerBodies| {
-            f.tip_colliders
-                .iter()
-                .chain(f.link_colliders.iter())
-                .copied()
-                .collect::<Vec<_>>()
-        };
-        let (ca, cb) = (colliders(&self.fingers[a]), colliders(&self.fingers[b]));
         let mut sum = 0.0;
-        for &x in &ca {
-            for &y in &cb {
+        for x in self.fingers[a].colliders() {
+            for y in self.fingers[b].colliders() {
                 let Some(pair) = self.world.narrow_phase.contact_pair(x, y) else {
                     continue;
                 };
