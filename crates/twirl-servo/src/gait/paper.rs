@@ -536,7 +536,8 @@ impl PaperGait {
         let n_b = -self.start.normal_a;
         let creep_p = c.fingertip_radius_m * (1.0 - self.pivot_follow) * self.roll;
         self.travel_from = h0 + self.start.normal_a * c.lift_distance_m;
-        self.travel_to = p0 + n_b * (c.tip_width_m() + c.approach_clearance_m)
+        let approach = c.approach_clearance_radii * c.fingertip_radius_m;
+        self.travel_to = p0 + n_b * (c.tip_width_m() + approach)
             - self.start.forward_b * (c.landing_offset_m + creep_p);
         let centre = self.start.centre;
         let a0 = self

@@ -121,8 +121,12 @@ pub struct PaperConfig {
     pub roll_time_s: f32,
     /// H's clearance beyond the bar's corners while it travels, m.
     pub travel_clearance_m: f32,
-    /// Where H's travel ends, outside the landing face, m.
-    pub approach_clearance_m: f32,
+    /// Where H's travel ends, outside the landing face, in fingertip
+    /// radii: H comes down from there beside the roller's fingertip, so the
+    /// gap it must clear scales with r_f. 1.2 (6 mm at r_f = 5 mm) is where
+    /// a travelling finger least often meets the roller; the README's
+    /// robustness section measures it.
+    pub approach_clearance_radii: f32,
     /// Land at least this long, s.
     pub land_min_time_s: f32,
     /// Land at most this long, s.
@@ -184,7 +188,7 @@ impl Default for PaperConfig {
             lift_distance_m: 0.006,
             roll_time_s: 1.0,
             travel_clearance_m: 0.006,
-            approach_clearance_m: 0.004,
+            approach_clearance_radii: 1.2,
             land_min_time_s: 0.08,
             land_max_time_s: 0.3,
             contact_tolerance_m: 0.001,
@@ -247,7 +251,7 @@ impl PaperConfig {
             ("ramp_time_s", self.ramp_time_s),
             ("lift_distance_m", self.lift_distance_m),
             ("travel_clearance_m", self.travel_clearance_m),
-            ("approach_clearance_m", self.approach_clearance_m),
+            ("approach_clearance_radii", self.approach_clearance_radii),
             ("land_min_time_s", self.land_min_time_s),
             ("contact_tolerance_m", self.contact_tolerance_m),
             ("settle_speed_m_per_s", self.settle_speed_m_per_s),
