@@ -9,6 +9,7 @@ extern crate std;
 
 pub mod force_servo;
 pub mod gait;
+pub mod pose_estimate;
 #[cfg(feature = "std")]
 pub mod runner;
 pub mod scheduler;
