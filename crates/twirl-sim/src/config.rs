@@ -184,6 +184,13 @@ pub struct HandConfig {
     /// between the controller and the joints; `None` (the default): the
     /// controller's torques reach the joints directly.
     pub tendons: Option<crate::tendon_config::TendonConfig>,
+    /// The fingertips' tactile sensors (taxel pitch, noise, force
+    /// threshold, rate; [`crate::tactile`]); `None` (the default): none.
+    /// Validated here; the controller reads them only where it is wired to.
+    /// Left out of a written configuration when `None`, so a run without
+    /// them logs the configuration it logged before they existed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tactile: Option<crate::tactile::TactileConfig>,
 }
 
 impl Default for HandConfig {
@@ -205,6 +212,7 @@ impl Default for HandConfig {
             joint_damping_nms: 1e-3,
             joint_armature_kgm2: 1e-5,
             tendons: None,
+            tactile: None,
         }
     }
 }
@@ -403,6 +411,10 @@ impl SimConfig {
         non_negative("hand.joint_armature_kgm2", h.joint_armature_kgm2)?;
         if let Some(tendons) = &h.tendons {
             tendons.validate()?;
+        }
+        if let Some(tactile) = &h.tactile {
+            positive("physics.dt_s", self.physics.dt_s)?;
+            tactile.validate("hand.tactile", h.fingertip_radius_m, self.physics.dt_s)?;
         }
         if let Some(contacts) = &h.contacts {
             for (i, c) in contacts.iter().enumerate() {

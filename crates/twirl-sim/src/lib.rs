@@ -18,6 +18,7 @@ pub mod rng;
 pub mod scene;
 pub mod sensors;
 pub mod simulation;
+pub mod tactile;
 pub mod tendon_config;
 pub mod tendon_drive;
 pub mod tendon_motor;
@@ -44,6 +45,7 @@ pub use sensors::JointSensors;
 pub use simulation::{
     CommandedLoad, HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary,
 };
+pub use tactile::{FingertipFrame, TactileConfig, TactileReport, TactileSensor, TipCylinder};
 pub use tendon_config::TendonConfig;
 pub use tendon_drive::Tendons;
 pub use tendon_motor::{FingerMotors, MotorMotion, MotorTendonParams};

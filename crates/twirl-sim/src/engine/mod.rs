@@ -205,6 +205,15 @@ impl Engine {
         }
     }
 
+    /// Moves the bar by `by` (m, in the plane) without stepping.
+    #[cfg(test)]
+    pub fn shift_bar(&mut self, by: [f32; 2]) {
+        match self {
+            Engine::Spatial(w) => w.shift_bar(by),
+            Engine::Planar(w) => w.shift_bar(by),
+        }
+    }
+
     /// Degrees of freedom of finger `f`'s chain.
     #[cfg(test)]
     pub fn finger_dofs(&self, f: usize) -> usize {

@@ -142,6 +142,16 @@ impl PlanarWorld {
         }
     }
 
+    /// Moves the bar by `by` (m, in the plane) without stepping: the last
+    /// step's contacts stay as they were.
+    #[cfg(test)]
+    pub fn shift_bar(&mut self, by: [f32; 2]) {
+        if let Some(rb) = self.world.bodies.get_mut(self.bar) {
+            let moved = rb.translation() + Vector::new(by[0], by[1]);
+            rb.set_translation(moved, false);
+        }
+    }
+
     pub fn joint_state(&self) -> ([[f32; 3]; 3], [[f32; 3]; 3]) {
         let mut q = [[0.0; 3]; 3];
         let mut qd = [[0.0; 3]; 3];
