@@ -407,3 +407,75 @@ fn the_analysis_is_scale_free() {
         );
     }
 }
+
+/// Section 4's error removed: the servo that puts the true contact's
+/// Jacobian J' in eq 21's J^T (what a tactile sensor makes possible)
+/// applies F_d there, by eq 22 (twirl-core's `actual_force`), where the
+/// assumed contact's torques err; along the fingertip (Figure 4-2's
+/// sweep, clear of the singular point) and round it.
+#[test]
+fn the_true_contact_in_j_transpose_removes_the_force_error() {
+    let (g, q, normal) = default_thumb();
+    let a = ForceErrorAnalysis::new(&g, &q, &normal).unwrap();
+    let k = a.kinematics();
+    let mut worst_assumed = 0.0f32;
+    for (length, angle) in [
+        (0.03, 0.0),
+        (0.04, 0.3),
+        (0.06, 0.0),
+        (0.065, -0.4),
+        (0.05, 0.8),
+    ] {
+        let contact = ContactLocation::on_fingertip(&g, length, angle);
+        let assumed = a.actual_force(&contact).unwrap().force;
+        let error = (assumed - normal).norm();
+        worst_assumed = worst_assumed.max(error);
+        let true_jacobian = k.contact(&contact).unwrap().jacobian;
+        let corrected = actual_force(
+            &true_jacobian,
+            &true_jacobian,
+            &normal,
+            DEFAULT_MAX_CONDITION,
+        )
+        .unwrap();
+        assert!(
+            (corrected - normal).norm() < 1e-4 * normal.norm(),
+            "at l_f {length}, theta_c {angle}: {corrected} vs {normal}"
+        );
+        // The torques differ: the correction is not a no-op.
+        let assumed_torques = k.jacobian.transpose() * normal;
+        let true_torques = true_jacobian.transpose() * normal;
+        assert!(
+            (assumed_torques - true_torques).norm() > 1e-4,
+            "{length} {angle}"
+        );
+    }
+    // The assumed contact errs by tens of percent somewhere on the tip.
+    assert!(worst_assumed > 0.2, "{worst_assumed}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { max_global_rejects: 1 << 20, ..ProptestConfig::with_cases(300) })]
+
+    /// For any Stanford/JPL finger, posture, force and contact on its
+    /// fingertip where J' is well conditioned, eq 22 with the true
+    /// contact's J' in J^T returns F_d, while the assumed contact's
+    /// torques give the force `ForceErrorAnalysis` reports.
+    #[test]
+    fn any_true_contact_in_j_transpose_applies_the_desired_force(
+        g in stanford_jpl_finger(), q in joint_angles(), f in force(),
+        l in 0.0f32..1.0, th in -3.1f32..3.1,
+    ) {
+        let contact = ContactLocation::on_fingertip(&g, l * g.distal_length, th);
+        let a = ForceErrorAnalysis::new(&g, &q, &f).unwrap();
+        let true_jacobian = a.kinematics().contact(&contact).unwrap().jacobian;
+        let condition = condition_number(&true_jacobian);
+        prop_assume!(condition < DEFAULT_MAX_CONDITION);
+        let corrected = actual_force(&true_jacobian, &true_jacobian, &f, DEFAULT_MAX_CONDITION).unwrap();
+        prop_assert!((corrected - f).norm() < 1e-4 * f.norm() * condition, "{corrected} vs {f}");
+        if let Ok(assumed) = a.actual_force(&contact) {
+            let direct = actual_force(&a.kinematics().jacobian, &true_jacobian, &f, DEFAULT_MAX_CONDITION).unwrap();
+            prop_assert!((assumed.force - direct).norm() < 1e-4 * direct.norm().max(f.norm()) * condition);
+        }
+    }
+}
