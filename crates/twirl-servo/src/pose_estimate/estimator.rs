@@ -74,9 +74,9 @@ pub struct PlanarPose {
 pub enum Source {
     /// From this tick's fingertips: its error is bounded by theirs.
     Measured,
-    /// Not observable from the fingertips: carried from the last tick (the
-    /// angle), or dead-reckoned by the fingertips' rolling (the position
-    /// along the faces). Its error drifts.
+    /// Not observable from the fingertips alone: dead-reckoned with the
+    /// fingertips' rolling (the position along the faces; a 1+1 pinch's
+    /// angle), or held from the last tick. Its error drifts with slip.
     Carried,
 }
 
@@ -337,6 +337,65 @@ impl PoseEstimator {
         Some(self.pose.angle_rad + step)
     }
 
+    /// The angle of a 1+1 pinch (one anchored finger on each face of a
+    /// parallel pair, no other finger down), from the direction of the
+    /// line between the two fingertips: in the bar's frame that line runs
+    /// from one contact's place to the other's and across the faces'
+    /// separation, and the places roll with the bar's turn, so the turn
+    /// that makes the line's bar-frame direction match its world direction
+    /// is the bar's. Relies on the contacts rolling without slip.
+    fn rolled_angle(&self, tips: &[Vector2<f32>; 3], tip_turns: &[f32; 3]) -> Option<f32> {
+        let down: ([usize; 3], usize) = (0..3).fold(([0; 3], 0), |(mut list, n), f| {
+            if self.faces[f].is_some() {
+                list[n] = f;
+                (list, n + 1)
+            } else {
+                (list, n)
+            }
+        });
+        let ([a, b, _], 2) = down else {
+            return None;
+        };
+        let (face_a, face_b) = (self.faces[a]?, self.faces[b]?);
+        if !(self.anchored[a] && self.anchored[b])
+            || self.config.section.opposite(face_a) != Some(face_b)
+        {
+            return None;
+        }
+        let section = &self.config.section;
+        let (fa, fb) = (section.face(face_a)?, section.face(face_b)?);
+        let r_f = self.config.fingertip_radius_m;
+        let last = self.pose.angle_rad;
+        let line = tips[a] - tips[b];
+        if line.norm() < self.config.min_pair_separation_m {
+            return None;
+        }
+        let world = atan2(line.y, line.x);
+        // The line's direction in the bar's frame at a bar turn of `phi`.
+        let bar_frame = |phi: f32| {
+            let place = |face: &SectionFace, f: usize| {
+                let along = self.contact_along[f] + r_f * (tip_turns[f] - (phi - last));
+                face.tangent * along + face.outward * (face.offset_m + r_f)
+            };
+            let d = place(&fa, a) - place(&fb, b);
+            atan2(d.y, d.x)
+        };
+        // Newton on phi + bar_frame(phi) = world; the derivative is about
+        // 1 + 2 r_f / separation, so a few steps converge.
+        let mut phi = last;
+        for _ in 0..4 {
+            let residual = wrap_angle(phi + bar_frame(phi) - world);
+            let h = 1e-3;
+            let slope = 1.0 + wrap_angle(bar_frame(phi + h) - bar_frame(phi)) / h;
+            // NaN fails this too.
+            if slope.abs().partial_cmp(&0.1) != Some(core::cmp::Ordering::Greater) {
+                return None;
+            }
+            phi -= residual / slope;
+        }
+        phi.is_finite().then_some(phi)
+    }
+
     /// One tick: `fingertips` are the fingertip centres (plane coordinates,
     /// m), `fingertip_angles` each fingertip body's angle about the bar's
     /// axis (rad, any fixed reference; [`TwirlPlane::angle`] of a direction
@@ -361,20 +420,24 @@ impl PoseEstimator {
         let r_f = self.config.fingertip_radius_m;
         let last = self.pose;
 
-        // The angle.
+        // Each fingertip's turn since the last tick.
+        let tip_turns = self.last_angles.map_or([0.0; 3], |previous| {
+            [0, 1, 2].map(|f| wrap_angle(fingertip_angles[f] - previous[f]))
+        });
+        // The angle: measured from a same-face pair, else reckoned from a
+        // 1+1 pinch's line and its rolled contacts, else held.
         let measured = self.measured_angle(fingertips);
-        let angle = measured.unwrap_or(last.angle_rad);
+        let angle = measured
+            .or_else(|| self.rolled_angle(fingertips, &tip_turns))
+            .unwrap_or(last.angle_rad);
         let turn = sin_cos(angle);
 
         // Roll each anchored contact along its face by r_f times the
         // fingertip's turn relative to the bar.
-        if let Some(previous) = self.last_angles {
-            let bar_turn = angle - last.angle_rad;
-            for f in 0..3 {
-                if self.anchored[f] && self.faces[f].is_some() {
-                    let tip_turn = wrap_angle(fingertip_angles[f] - previous[f]);
-                    self.contact_along[f] += r_f * (tip_turn - bar_turn);
-                }
+        let bar_turn = angle - last.angle_rad;
+        for (f, tip_turn) in tip_turns.iter().enumerate() {
+            if self.anchored[f] && self.faces[f].is_some() {
+                self.contact_along[f] += r_f * (tip_turn - bar_turn);
             }
         }
         self.last_angles = Some(*fingertip_angles);

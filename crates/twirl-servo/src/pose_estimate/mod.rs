@@ -49,12 +49,22 @@
 //!   [`Observability::along`] = [`Source::Carried`] with
 //!   [`PoseEstimate::along_carried_m`], never mixed into the observable
 //!   error.
-//! - **One finger on each of two parallel faces (1+1)**: the position
-//!   across the faces only. The fingertips' line fixes the angle only
-//!   through its tilt from the face normal, `cos a = (d_i + d_j + 2 r_f) /
-//!   |p_1 - p_2|`: two solutions, and none at all (a flat minimum) when the
-//!   fingertips face each other, as a pinch's do. The estimator holds the
-//!   angle then ([`Source::Carried`]).
+//! - **One finger on each of two parallel faces (1+1)**, the roll of a
+//!   regrasp: the position across the faces. The fingertips alone do not
+//!   give the angle: their line fixes it only through its tilt from the
+//!   face normal, `cos a = (d_i + d_j + 2 r_f) / |p_1 - p_2|`, two
+//!   solutions, and none at all (a flat minimum) when the fingertips face
+//!   each other, as a pinch's do. With both contacts' places carried
+//!   (anchored before this tick), the estimator reckons the angle from the
+//!   line's direction instead: in the bar's frame the line runs from one
+//!   place to the other and across the faces' separation, the places roll
+//!   by `-r_f d phi` with the bar's turn, and the turn that makes the two
+//!   directions agree is the bar's (about `1 + 2 r_f / |p_1 - p_2|` per
+//!   radian, well conditioned). That rests on the no-slip model, so it is
+//!   reported [`Source::Carried`]: a slip of `e` along a face turns it by
+//!   about `e / |p_1 - p_2|` until a same-face pair measures it again
+//!   (tested: 1 mm over a 60-degree roll, about 0.02 rad). Otherwise (a
+//!   finger that has just landed) the angle is held.
 //! - **Fingers on faces with non-parallel normals** (a hexagon's
 //!   neighbouring faces): given the angle, the whole centre; each contact's
 //!   place along its face is re-anchored from it, which ends the drift

@@ -224,11 +224,12 @@ fn slip_shows_as_drift_along_the_faces_and_spread_not_as_observable_error() {
 /// Figure 3-3's regrasp in miniature: H (finger 2) lifts, the bar rolls
 /// 60 degrees between P (finger 1, its fingertip turning with the bar) and
 /// Q (finger 0, its fingertip still, rolling its contact), then H lands
-/// beside P. While only P and Q hold (1+1) the angle is held; when H lands
-/// the pair gives it back, and the contacts' rolling, summed over the
-/// roll, gives the position along the faces exactly.
-#[test]
-fn a_regrasp_holds_the_angle_through_the_roll_and_recovers_it_at_the_landing() {
+/// beside P. While only P and Q hold (1+1) the angle is reckoned from
+/// their line and their rolled contacts (`slip` at Q breaks that; the
+/// estimate is carried, not measured); when H lands the pair measures the
+/// angle again, and the contacts' rolling, summed over the roll, gives the
+/// position along the faces.
+fn regrasp(slip: f32) -> [PoseErrorSplit; 2] {
     let section = Section::hexagon(0.04);
     let r_f = 0.005;
     let config = PoseEstimatorConfig::new(section, r_f);
@@ -245,6 +246,8 @@ fn a_regrasp_holds_the_angle_through_the_roll_and_recovers_it_at_the_landing() {
     let pivot = tip(&section, r_f, &start, 3, p0) - Vector2::new(0.0, r_f);
     let steps = 60;
     let mut truth = start;
+    let mut worst_roll = 0.0f32;
+    let q_at = |phi: f32, k: usize| q0 - r_f * phi + slip * k as f32 / steps as f32;
     for k in 1..=steps {
         let phi = FRAC_PI_3 * k as f32 / steps as f32;
         let (s, c) = (phi.sin(), phi.cos());
@@ -254,30 +257,55 @@ fn a_regrasp_holds_the_angle_through_the_roll_and_recovers_it_at_the_landing() {
             angle_rad: phi,
         };
         // Q's fingertip stands still in angle: its contact rolls back.
-        let q = tip(&section, r_f, &truth, 0, q0 - r_f * phi);
+        let q = tip(&section, r_f, &truth, 0, q_at(phi, k));
         let p = tip(&section, r_f, &truth, 3, p0);
         let h = Vector2::new(0.05, 0.05); // away, lifted
         let e = estimator.update(&[q, p, h], &[0.0, phi, 0.0]).unwrap();
         assert_eq!(e.observability.angle, Source::Carried);
         assert_eq!(e.observability.across, Source::Measured);
         assert_eq!(e.touching, 2);
+        worst_roll = worst_roll.max(e.error_against(&truth).angle_rad.abs());
     }
-    assert!(estimator.pose().angle_rad.abs() < 1e-6, "held, not guessed");
     // H lands on P's face, 10 mm behind it.
     estimator.land(2, 3).unwrap();
-    let placements = [(0, q0 - r_f * FRAC_PI_3), (3, p0), (3, p0 - 0.01)];
+    let placements = [(0, q_at(FRAC_PI_3, steps)), (3, p0), (3, p0 - 0.01)];
     let e = estimator
         .update(
             &tips(&section, r_f, &truth, &placements),
             &[0.0, FRAC_PI_3, 0.0],
         )
         .unwrap();
-    let error = e.error_against(&truth);
     assert_eq!(e.observability.angle, Source::Measured);
-    assert!(error.angle_rad.abs() < 2e-5, "{error:?}");
-    assert!(error.across_m.abs() < 2e-6, "{error:?}");
-    assert!(error.along_m.abs() < 5e-6, "{error:?}");
     assert_eq!(estimator.faces(), [Some(0), Some(3), Some(3)]);
+    let landed = e.error_against(&truth);
+    let roll = PoseErrorSplit {
+        angle_rad: worst_roll,
+        ..landed
+    };
+    [roll, landed]
+}
+
+#[test]
+fn a_regrasp_reckons_the_angle_through_the_roll_and_measures_it_at_the_landing() {
+    let [roll, landed] = regrasp(0.0);
+    assert!(roll.angle_rad < 1e-4, "{roll:?}");
+    assert!(landed.angle_rad.abs() < 2e-5, "{landed:?}");
+    assert!(landed.across_m.abs() < 2e-6, "{landed:?}");
+    assert!(landed.along_m.abs() < 5e-6, "{landed:?}");
+}
+
+#[test]
+fn slip_in_the_roll_errs_the_reckoned_angle_until_the_landing_measures_it() {
+    // Q slides 1 mm over the roll, which the rolling model does not know.
+    let [roll, landed] = regrasp(0.001);
+    // The line between P and Q is 50 mm long: 1 mm of unmodelled place
+    // turns the reckoned angle by about 1/50 rad.
+    assert!(roll.angle_rad > 0.01 && roll.angle_rad < 0.04, "{roll:?}");
+    // The landing measures the angle and the across position again; the
+    // slip stays in the position along the faces (about a third of it).
+    assert!(landed.angle_rad.abs() < 2e-5, "{landed:?}");
+    assert!(landed.across_m.abs() < 2e-6, "{landed:?}");
+    assert!(landed.along_m.abs() > 1e-4, "{landed:?}");
 }
 
 #[test]
