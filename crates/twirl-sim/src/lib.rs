@@ -13,6 +13,7 @@ pub mod gait_choice;
 pub mod hand_setup;
 pub mod hold;
 pub mod line_contact;
+pub mod object_pose;
 pub mod observe;
 pub mod rng;
 pub mod scene;

@@ -171,6 +171,29 @@ impl TwirlPlane {
         atan2(q.y, q.x)
     }
 
+    /// The estimator's inputs from the three fingers' kinematics (forward
+    /// kinematics of the sensed joint angles): each fingertip point in the
+    /// plane (the servo's fingertip point, on the fingertip cylinder's
+    /// axis) and each fingertip body's angle about the bar's axis, from its
+    /// distal direction, or its pad direction when the distal link lies
+    /// along the bar (a Stanford/JPL fingertip, whose cylinder turns about
+    /// the bar's axis as its pad does): the rule of the gait's `Senses`.
+    pub fn fingertips(
+        &self,
+        kinematics: &[twirl_core::finger::FingerKinematics; 3],
+    ) -> ([Vector2<f32>; 3], [f32; 3]) {
+        let axis = self.orientation.inverse_transform_vector(&Vector3::z());
+        let tips = kinematics.each_ref().map(|k| self.point(&k.tip));
+        let angles = kinematics.each_ref().map(|k| {
+            if k.distal_direction.dot(&axis).abs() < 0.9 {
+                self.angle(&k.distal_direction)
+            } else {
+                self.angle(&k.pad_direction)
+            }
+        });
+        (tips, angles)
+    }
+
     /// The world point at plane coordinates `p` and axial coordinate
     /// `axial`, m.
     pub fn to_world(&self, p: &Vector2<f32>, axial: f32) -> Vector3<f32> {
