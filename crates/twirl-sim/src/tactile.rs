@@ -54,7 +54,7 @@
 //! Noise is drawn for all three fingers at every sample, touching or not,
 //! so one finger's contact never shifts another's noise.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use twirl_core::finger::FingerKinematics;
 use twirl_servo::force_servo::ContactLocation;
@@ -224,6 +224,24 @@ impl FingertipFrame {
         let (s, c) = location.angle_rad.sin_cos();
         let side = self.axis.cross(&self.pad);
         self.origin + self.axis * location.length_m + (self.pad * c + side * s) * self.radius_m
+    }
+}
+
+impl FingertipFrame {
+    /// Eq 22's J' for a sensed contact: the contact point of `location`
+    /// on this fingertip, and `d point / d q` with the point fixed on the
+    /// distal link (column i: `axis_i x (point - joint_i)`), for a finger
+    /// at posture `kinematics` (the frame's own posture). What the servo
+    /// puts in J^T instead of its assumed contact's Jacobian.
+    pub fn contact_jacobian(
+        &self,
+        kinematics: &FingerKinematics,
+        location: &ContactLocation,
+    ) -> (Vector3<f32>, Matrix3<f32>) {
+        let point = self.point(location);
+        let columns = [0, 1, 2]
+            .map(|i| kinematics.joint_axes[i].cross(&(point - kinematics.joint_positions[i])));
+        (point, Matrix3::from_columns(&columns))
     }
 }
 

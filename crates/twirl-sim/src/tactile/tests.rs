@@ -291,3 +291,77 @@ fn each_bad_field_is_named_with_its_value() {
     assert_eq!(t.rate_hz, 100.0);
     assert!(serde_json::from_str::<TactileConfig>(r#"{"pitch_m":0.001}"#).is_err());
 }
+
+/// With an exact sensor, the reported contact's J' in J^T makes eq 22
+/// (twirl-core's `actual_force`) apply F_d at the true contact; the
+/// servo's assumed contact does not.
+#[test]
+fn the_sensed_contacts_jacobian_is_eq_22s_and_removes_the_force_error() {
+    let geometry = HandGeometry::default();
+    let finger = geometry.fingers[0];
+    let k = finger.kinematics(&[0.1, 0.6, -0.9]).unwrap();
+    let frame =
+        FingertipFrame::from_kinematics(&k, TipCylinder::DistalLink, finger.fingertip_radius);
+    let truth = ContactLocation {
+        length_m: 0.062,
+        angle_rad: 0.35,
+    };
+    let contact = pressing(&frame, truth.length_m, truth.angle_rad, 1.0);
+    let mut sensor = TactileSensor::new(&exact(), 5);
+    let sensed = sensor
+        .sample(0.0, &[contact; 3], &[Some(frame); 3])
+        .contacts[0]
+        .unwrap();
+    let (point, jacobian) = frame.contact_jacobian(&k, &sensed);
+    let core = twirl_core::contact::ContactLocation::on_fingertip(
+        &finger,
+        truth.length_m,
+        truth.angle_rad,
+    );
+    let reference = k.contact(&core).unwrap();
+    assert!((point - reference.point).norm() < 1e-6);
+    assert!((jacobian - reference.jacobian).amax() < 1e-6);
+    let desired = Vector3::new(0.3, -1.0, 0.2);
+    let max = twirl_core::contact::DEFAULT_MAX_CONDITION;
+    let corrected =
+        twirl_core::contact::actual_force(&jacobian, &reference.jacobian, &desired, max).unwrap();
+    assert!((corrected - desired).norm() < 1e-4, "{corrected}");
+    let assumed =
+        twirl_core::contact::actual_force(&k.jacobian, &reference.jacobian, &desired, max).unwrap();
+    assert!((assumed - desired).norm() > 0.05, "{assumed}");
+}
+
+/// In a real pinch the default sensor's report, turned back into a point,
+/// lies within the taxel quantisation and the noise of the simulator's
+/// contact point.
+#[test]
+fn a_pinchs_reports_place_the_contacts_within_a_taxel() {
+    for (mode, config) in crate::config::test_scenes() {
+        let mut scene = Scene::new(&config).unwrap();
+        let hold = PinchHold::new(scene.setup(), config.hand.layout, PinchGains::default());
+        let tactile = TactileConfig::default();
+        let mut sensor = TactileSensor::new(&tactile, 11);
+        let mut worst = 0.0f32;
+        for _ in 0..200 {
+            scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
+            scene.step();
+            let (contacts, frames) = scene.tactile_inputs();
+            let report = *sensor.sample(scene.time_s(), &contacts, &frames);
+            for f in 0..3 {
+                let (Some(sensed), Some(frame)) = (report.contacts[f], frames[f]) else {
+                    panic!("{mode}: finger {f} unsensed in a 1 N pinch");
+                };
+                // Between samples the fingers barely move: compare at the
+                // sample only.
+                if report.sampled_at_s == scene.time_s() {
+                    worst = worst.max((frame.point(&sensed) - contacts[f].point).norm());
+                }
+            }
+        }
+        // Half a pitch along and half a taxel's arc round, plus four
+        // standard deviations of noise on each, plus the contact's sinking.
+        let pitch = tactile.taxel_pitch_m;
+        let bound = (0.5 * pitch + 4.0 * tactile.noise_m) * 2f32.sqrt() + 3e-4;
+        assert!(worst > 0.0 && worst < bound, "{mode}: {worst} vs {bound}");
+    }
+}
