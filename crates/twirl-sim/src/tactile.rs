@@ -7,7 +7,7 @@
 //! the contact's place on the fingertip cylinder, in section 4's terms
 //! (twirl-core's `contact` module, eqs 21-22): `length_m` along the
 //! cylinder's axis and `angle_rad` round it, as
-//! [`ContactLocation`](twirl_servo::force_servo::ContactLocation). It
+//! [`ContactLocation`]. It
 //! reads only the contact and the fingertip's own frame
 //! ([`FingertipFrame`]), never the bar's pose: the same contacts give the
 //! same report wherever the bar is.
