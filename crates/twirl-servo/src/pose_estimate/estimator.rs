@@ -2,7 +2,7 @@
 //! the faces from every contact, the position along them carried by the
 //! fingertips' rolling.
 
-use nalgebra::{Rotation3, Vector2, Vector3};
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
 use twirl_core::angle::wrap_angle;
 use twirl_core::finite::check_values;
 use twirl_core::trig::{atan2, sin_cos};
@@ -171,6 +171,19 @@ impl TwirlPlane {
         atan2(q.y, q.x)
     }
 
+    /// The bar's frame in the world for `pose` with its centre at `axial`
+    /// along the bar's axis: the rotation turns the section's frame by the
+    /// pose's angle about the axis (the pose of the gait's and the servo's
+    /// [`ObjectEstimate`](crate::force_servo::ObjectEstimate)).
+    pub fn isometry(&self, pose: &PlanarPose, axial: f32) -> Isometry3<f32> {
+        let about_axis = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), pose.angle_rad);
+        let plane_to_world = UnitQuaternion::from_rotation_matrix(&self.orientation.inverse());
+        Isometry3::from_parts(
+            Translation3::from(self.to_world(&pose.centre_m, axial)),
+            plane_to_world * about_axis,
+        )
+    }
+
     /// The estimator's inputs from the three fingers' kinematics (forward
     /// kinematics of the sensed joint angles): each fingertip point in the
     /// plane (the servo's fingertip point, on the fingertip cylinder's
@@ -287,6 +300,24 @@ impl PoseEstimator {
     /// The face each finger is held on (`None`: lifted).
     pub fn faces(&self) -> [Option<usize>; 3] {
         self.faces
+    }
+
+    /// The face whose outward normal, at the estimated angle, points
+    /// closest to `direction` (plane coordinates, any length): the face a
+    /// finger approaching from `direction` lands on.
+    pub fn face_toward(&self, direction: &Vector2<f32>) -> usize {
+        let turn = sin_cos(self.pose.angle_rad);
+        let section = &self.config.section;
+        let mut best = (0, f32::NEG_INFINITY);
+        for i in 0..section.face_count() {
+            if let Some(face) = section.face(i) {
+                let along = rotate(&face.outward, turn).dot(direction);
+                if along > best.1 {
+                    best = (i, along);
+                }
+            }
+        }
+        best.0
     }
 
     /// Finger `finger` has landed on face `face` (the gait says which).

@@ -547,3 +547,28 @@ fn sections_match_the_simulators_numbering() {
     assert_eq!(rect.face(1).unwrap().offset_m, 0.02);
     assert_eq!(rect.face(4), None);
 }
+
+#[test]
+fn faces_toward_directions_follow_the_estimated_angle_and_the_pose_lifts_to_the_world() {
+    let config = PoseEstimatorConfig::new(Section::hexagon(0.04), 0.005);
+    let pose = PlanarPose {
+        centre_m: Vector2::new(0.002, -0.001),
+        angle_rad: FRAC_PI_3,
+    };
+    let estimator = PoseEstimator::new(config, pose, [None; 3]).unwrap();
+    // Turned 60 degrees, face 0's outward normal points at -30 degrees
+    // from +x and face 2's at 90 degrees: the top.
+    assert_eq!(estimator.face_toward(&Vector2::new(0.0, 1.0)), 2);
+    assert_eq!(estimator.face_toward(&Vector2::new(0.0, -1.0)), 5);
+    // A plane whose frame is the world turned a quarter turn about x.
+    let plane = TwirlPlane {
+        orientation: nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), 0.5 * PI),
+    };
+    let iso = plane.isometry(&pose, 0.01);
+    let back = plane.point(&iso.translation.vector);
+    assert!((back - pose.centre_m).norm() < 1e-6);
+    assert!((plane.axial(&iso.translation.vector) - 0.01).abs() < 1e-6);
+    // The bar's x axis, seen in the plane, is turned by the pose's angle.
+    let x = iso.rotation * nalgebra::Vector3::x();
+    assert!((plane.angle(&x) - FRAC_PI_3).abs() < 1e-5);
+}
