@@ -13,7 +13,8 @@
 use nalgebra::{Rotation3, Vector2};
 use twirl_core::finger::{FingerKinematics, HandGeometry};
 use twirl_servo::pose_estimate::{
-    PlanarPose, PoseEstimateError, PoseEstimator, PoseEstimatorConfig, Section, TwirlPlane,
+    PlanarPose, PoseErrorSplit, PoseEstimateError, PoseEstimator, PoseEstimatorConfig, Section,
+    TwirlPlane,
 };
 
 use crate::bar_section::BarShape;
@@ -111,6 +112,78 @@ pub fn planar_truth_near_start(pose: &BarPose) -> PlanarPose {
     planar_truth(pose, twist_about_z(pose))
 }
 
+/// RMS and worst of one error component over a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct ErrorStat {
+    /// Root mean square.
+    pub rms: f32,
+    /// Largest magnitude.
+    pub worst: f32,
+}
+
+/// A run's pose-estimate error against ground truth, for its summary:
+/// the observable parts (angle, position across the held faces) apart
+/// from the carried one (position along them), each RMS and worst.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct PoseErrorSummary {
+    /// Ticks counted.
+    pub samples: u64,
+    /// Angle error, rad.
+    pub angle_rad: ErrorStat,
+    /// Centre error across the held faces, m.
+    pub across_m: ErrorStat,
+    /// Centre error along the held faces (not observable: carried), m.
+    pub along_m: ErrorStat,
+    /// Whole centre error (across and along together), m.
+    pub position_m: ErrorStat,
+}
+
+/// Accumulates [`PoseErrorSummary`] tick by tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PoseErrorTracker {
+    samples: u64,
+    sums: [f64; 4],
+    worst: [f32; 4],
+}
+
+impl PoseErrorTracker {
+    /// Adds one tick's error (non-finite errors are counted as infinite
+    /// worst and make the RMS infinite, never NaN).
+    pub fn add(&mut self, error: &PoseErrorSplit) {
+        let position = error.across_m.hypot(error.along_m);
+        let parts = [error.angle_rad, error.across_m, error.along_m, position];
+        for (k, part) in parts.into_iter().enumerate() {
+            let magnitude = if part.is_finite() {
+                part.abs()
+            } else {
+                f32::INFINITY
+            };
+            self.sums[k] += f64::from(magnitude) * f64::from(magnitude);
+            self.worst[k] = self.worst[k].max(magnitude);
+        }
+        self.samples += 1;
+    }
+
+    /// The summary so far (zeros before the first tick).
+    pub fn summary(&self) -> PoseErrorSummary {
+        let stat = |k: usize| ErrorStat {
+            rms: if self.samples == 0 {
+                0.0
+            } else {
+                (self.sums[k] / self.samples as f64).sqrt() as f32
+            },
+            worst: self.worst[k],
+        };
+        PoseErrorSummary {
+            samples: self.samples,
+            angle_rad: stat(0),
+            across_m: stat(1),
+            along_m: stat(2),
+            position_m: stat(3),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -128,6 +201,7 @@ mod tests {
             let geometry = scene.setup().geometry;
             let (mut angle, mut across, mut along, mut residual) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
             let mut truth_moved = (0.0f32, 0.0f32);
+            let mut tracker = PoseErrorTracker::default();
             for step in 0..400 {
                 // A twist on the bar midway: it turns and shifts in the grasp.
                 let moment = if (100..250).contains(&step) {
@@ -148,6 +222,7 @@ mod tests {
                     truth_moved.0 = truth_moved.0.max(truth.angle_rad.abs());
                     truth_moved.1 = truth_moved.1.max(truth.centre_m.norm());
                     let error = e.error_against(&truth);
+                    tracker.add(&error);
                     angle = angle.max(error.angle_rad.abs());
                     across = across.max(error.across_m.abs());
                     along = along.max(error.along_m.abs());
@@ -167,7 +242,38 @@ mod tests {
             assert!(across < 2e-5, "{mode}: {across}");
             assert!(along < 1e-4, "{mode}: {along}");
             assert!(residual < 1e-4, "{mode}: {residual}");
+            let summary = tracker.summary();
+            assert_eq!(summary.samples, 350);
+            assert_eq!(summary.angle_rad.worst, angle);
+            assert_eq!(summary.along_m.worst, along);
+            assert!(summary.angle_rad.rms <= angle && summary.angle_rad.rms > 0.0);
+            assert!(summary.position_m.worst >= summary.along_m.worst);
         }
+    }
+
+    #[test]
+    fn error_summaries_are_rms_and_worst_and_never_nan() {
+        let mut t = PoseErrorTracker::default();
+        assert_eq!(t.summary(), PoseErrorSummary::default());
+        for (angle, across, along) in [(0.03, 0.0003, -0.004), (-0.04, 0.0, 0.0)] {
+            t.add(&PoseErrorSplit {
+                angle_rad: angle,
+                across_m: across,
+                along_m: along,
+            });
+        }
+        let s = t.summary();
+        assert!((s.angle_rad.rms - 0.035355).abs() < 1e-5, "{s:?}");
+        assert_eq!(s.angle_rad.worst, 0.04);
+        assert!((s.position_m.worst - 0.0003f32.hypot(0.004)).abs() < 1e-9);
+        t.add(&PoseErrorSplit {
+            angle_rad: f32::NAN,
+            across_m: 0.0,
+            along_m: 0.0,
+        });
+        let s = t.summary();
+        assert_eq!(s.angle_rad.worst, f32::INFINITY);
+        assert_eq!(s.angle_rad.rms, f32::INFINITY);
     }
 
     #[test]
