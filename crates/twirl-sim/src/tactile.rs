@@ -93,6 +93,15 @@ impl Default for TactileConfig {
 }
 
 impl TactileConfig {
+    /// Checks the fields on their own (each finite, the rate positive, the
+    /// rest not negative), naming the field under `field`.
+    pub fn validate_values(&self, field: &str) -> Result<(), ConfigError> {
+        non_negative(&format!("{field}.taxel_pitch_m"), self.taxel_pitch_m)?;
+        non_negative(&format!("{field}.noise_m"), self.noise_m)?;
+        non_negative(&format!("{field}.threshold_n"), self.threshold_n)?;
+        positive(&format!("{field}.rate_hz"), self.rate_hz)
+    }
+
     /// Checks every field for a fingertip of radius `fingertip_radius_m`
     /// and a physics step `dt_s`, naming the field (`field` is the table's
     /// path, `hand.tactile`).
@@ -102,8 +111,8 @@ impl TactileConfig {
         fingertip_radius_m: f32,
         dt_s: f32,
     ) -> Result<(), ConfigError> {
+        self.validate_values(field)?;
         let pitch = format!("{field}.taxel_pitch_m");
-        non_negative(&pitch, self.taxel_pitch_m)?;
         let circumference = core::f32::consts::TAU * fingertip_radius_m;
         if self.taxel_pitch_m > 0.5 * circumference {
             return Err(ConfigError::new(
@@ -114,10 +123,7 @@ impl TactileConfig {
                 ),
             ));
         }
-        non_negative(&format!("{field}.noise_m"), self.noise_m)?;
-        non_negative(&format!("{field}.threshold_n"), self.threshold_n)?;
         let rate = format!("{field}.rate_hz");
-        positive(&rate, self.rate_hz)?;
         if f64::from(self.rate_hz) * f64::from(dt_s) > 1.0 + 1e-6 {
             return Err(ConfigError::new(
                 rate,
@@ -268,16 +274,19 @@ pub struct TactileSensor {
 }
 
 impl TactileSensor {
-    /// Sensors of `config`, their noise drawn from the run's `seed`. The
-    /// configuration is taken as validated ([`TactileConfig::validate`],
-    /// which [`crate::SimConfig::validate_fields`] runs for `hand.tactile`).
-    pub fn new(config: &TactileConfig, seed: u64) -> Self {
-        Self {
+    /// Sensors of `config`, their noise drawn from the run's `seed`.
+    ///
+    /// Errors: a field [`TactileConfig::validate_values`] refuses, named
+    /// under `hand.tactile` ([`crate::SimConfig::validate_fields`] also
+    /// checks the pitch against r_f and the rate against the step).
+    pub fn new(config: &TactileConfig, seed: u64) -> Result<Self, ConfigError> {
+        config.validate_values("hand.tactile")?;
+        Ok(Self {
             config: config.clone(),
             rng: SplitMix64::new(seed ^ TACTILE_STREAM),
             next_sample: 0,
             report: TactileReport::default(),
-        }
+        })
     }
 
     /// The configuration.
@@ -331,8 +340,12 @@ impl TactileSensor {
         }
         let exact = frame.locate(&contact.point);
         let (mut length, mut angle) = (exact.length_m, exact.angle_rad);
+        // A fingertip of no radius has no "round it" to quantise or err.
+        let round_it = frame.radius_m > 0.0;
         if c.taxel_pitch_m > 0.0 {
             length = (length / c.taxel_pitch_m).round() * c.taxel_pitch_m;
+        }
+        if c.taxel_pitch_m > 0.0 && round_it {
             let ring = (core::f32::consts::TAU * frame.radius_m / c.taxel_pitch_m)
                 .round()
                 .max(1.0);
@@ -340,7 +353,9 @@ impl TactileSensor {
             angle = (angle / step).round() * step;
         }
         length += c.noise_m * noise[0];
-        angle += c.noise_m / frame.radius_m * noise[1];
+        if round_it {
+            angle += c.noise_m / frame.radius_m * noise[1];
+        }
         Some(ContactLocation {
             length_m: length,
             angle_rad: twirl_core::angle::wrap_angle(angle),

@@ -91,7 +91,7 @@ fn reports_are_taxel_centres_within_half_a_pitch() {
     let ring = (core::f32::consts::TAU * frame.radius_m / pitch).round();
     let step = core::f32::consts::TAU / ring;
     assert_eq!(ring, 31.0);
-    let mut sensor = TactileSensor::new(&config, 1);
+    let mut sensor = TactileSensor::new(&config, 1).unwrap();
     let mut seen = std::collections::BTreeSet::new();
     for k in 0..200 {
         let length = 0.0001 + k as f32 * 1.37e-4;
@@ -125,7 +125,7 @@ fn reports_are_taxel_centres_within_half_a_pitch() {
 fn nothing_is_reported_below_the_force_threshold() {
     let frame = frame();
     let config = exact();
-    let mut sensor = TactileSensor::new(&config, 1);
+    let mut sensor = TactileSensor::new(&config, 1).unwrap();
     let light = pressing(&frame, 0.01, 0.5, 0.049);
     let firm = pressing(&frame, 0.01, 0.5, 0.051);
     let lifted = FingerContact {
@@ -152,7 +152,7 @@ fn noise_has_the_configured_spread_along_and_round_and_follows_the_seed() {
     let sigma = config.noise_m;
     let n = 4000;
     let run = |seed: u64| {
-        let mut sensor = TactileSensor::new(&config, seed);
+        let mut sensor = TactileSensor::new(&config, seed).unwrap();
         let contacts = [pressing(&frame, 0.01, 0.4, 1.0); 3];
         (0..n)
             .map(|k| {
@@ -196,7 +196,7 @@ fn reports_are_held_between_samples_at_the_rate() {
         rate_hz: 100.0,
         ..exact()
     };
-    let mut sensor = TactileSensor::new(&config, 1);
+    let mut sensor = TactileSensor::new(&config, 1).unwrap();
     assert_eq!(sensor.report().contacts, [None; 3]);
     let dt = 1e-3;
     let mut time = 0.0f64;
@@ -232,7 +232,10 @@ fn a_report_reads_the_contacts_not_the_bar() {
         let tactile = TactileConfig::default();
         let (contacts, frames) = scene.tactile_inputs();
         assert!(contacts.iter().all(|c| c.touching), "{mode}: {contacts:?}");
-        let before = *TactileSensor::new(&tactile, 3).sample(scene.time_s(), &contacts, &frames);
+        let before =
+            *TactileSensor::new(&tactile, 3)
+                .unwrap()
+                .sample(scene.time_s(), &contacts, &frames);
         assert!(
             before.contacts.iter().all(Option::is_some),
             "{mode}: {before:?}"
@@ -241,7 +244,10 @@ fn a_report_reads_the_contacts_not_the_bar() {
         scene.engine.shift_bar([0.004, -0.003]);
         assert!((scene.bar_pose().position - bar).norm() > 0.004, "{mode}");
         let (contacts, frames) = scene.tactile_inputs();
-        let after = *TactileSensor::new(&tactile, 3).sample(scene.time_s(), &contacts, &frames);
+        let after =
+            *TactileSensor::new(&tactile, 3)
+                .unwrap()
+                .sample(scene.time_s(), &contacts, &frames);
         assert_eq!(after, before, "{mode}");
     }
 }
@@ -287,6 +293,14 @@ fn each_bad_field_is_named_with_its_value() {
     c.hand.tactile = Some(TactileConfig::default());
     c.validate_fields().unwrap();
     // A partial table takes the defaults; an unknown field is refused.
+    let bad = TactileConfig {
+        rate_hz: -1.0,
+        ..TactileConfig::default()
+    };
+    assert_eq!(
+        TactileSensor::new(&bad, 0).unwrap_err().to_string(),
+        "hand.tactile.rate_hz = -1: must be finite and > 0"
+    );
     let t: TactileConfig = serde_json::from_str(r#"{"noise_m":0.0004}"#).unwrap();
     assert_eq!(t.rate_hz, 100.0);
     assert!(serde_json::from_str::<TactileConfig>(r#"{"pitch_m":0.001}"#).is_err());
@@ -307,7 +321,7 @@ fn the_sensed_contacts_jacobian_is_eq_22s_and_removes_the_force_error() {
         angle_rad: 0.35,
     };
     let contact = pressing(&frame, truth.length_m, truth.angle_rad, 1.0);
-    let mut sensor = TactileSensor::new(&exact(), 5);
+    let mut sensor = TactileSensor::new(&exact(), 5).unwrap();
     let sensed = sensor
         .sample(0.0, &[contact; 3], &[Some(frame); 3])
         .contacts[0]
@@ -340,7 +354,7 @@ fn a_pinchs_reports_place_the_contacts_within_a_taxel() {
         let mut scene = Scene::new(&config).unwrap();
         let hold = PinchHold::new(scene.setup(), config.hand.layout, PinchGains::default());
         let tactile = TactileConfig::default();
-        let mut sensor = TactileSensor::new(&tactile, 11);
+        let mut sensor = TactileSensor::new(&tactile, 11).unwrap();
         let mut worst = 0.0f32;
         for _ in 0..200 {
             scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
