@@ -23,11 +23,14 @@ use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 use twirl_core::statics::{FaceContact, GraspLoad, predict_slip_rotation};
 
+use twirl_servo::pose_estimate::PoseEstimate;
+
 use crate::bar_truth::BarTracker;
 use crate::config::SimConfig;
 use crate::config_error::ConfigError;
 use crate::contact_truth::FingerContact;
 use crate::failure::{Failure, FailureLimits, FailureMonitor};
+use crate::object_pose::{PoseErrorSummary, PoseErrorTracker, planar_truth};
 use crate::scene::Scene;
 use crate::sensors::JointSensors;
 use crate::tendon_drive::Tendons;
@@ -59,6 +62,9 @@ pub struct Progress {
     /// The slip phase's commanded load, when the controller knows it: what
     /// eq 13's prediction is computed from (else the measured forces).
     pub commanded_load: Option<CommandedLoad>,
+    /// The controller's estimate of the bar's pose in the twirling plane,
+    /// from its joint sensors alone, when it keeps one.
+    pub object_estimate: Option<PoseEstimate>,
 }
 
 /// The forces a controller commands in the slip phase.
@@ -138,6 +144,9 @@ pub struct Summary {
     pub translation_per_revolution_m: Option<f32>,
     /// The farthest the bar's centre got from its start, m.
     pub max_excursion_m: f32,
+    /// The controller's pose estimate against ground truth over the run,
+    /// when it keeps one.
+    pub pose_estimate_error: Option<PoseErrorSummary>,
     /// Simulated time, s.
     pub sim_time_s: f64,
     /// Physics steps taken.
@@ -217,6 +226,10 @@ pub struct Simulation<C> {
     failure: Option<Failure>,
     wall_time_s: f64,
     max_excursion_m: f32,
+    /// The bar's twist about z at the start, rad (the estimate's angle is
+    /// from face 0 at the bottom, the tracker's from the start).
+    start_twist_rad: f32,
+    pose_errors: Option<PoseErrorTracker>,
 }
 
 impl<C: HandController> Simulation<C> {
@@ -238,6 +251,7 @@ impl<C: HandController> Simulation<C> {
         }
         let period_steps = ((period / config.physics.dt_s).round() as u64).max(1);
         let tracker = BarTracker::new(&scene.bar_pose());
+        let start_twist_rad = crate::bar_truth::twist_about_z(&scene.bar_pose());
         Ok(Self {
             scene,
             controller,
@@ -249,6 +263,8 @@ impl<C: HandController> Simulation<C> {
             failure: None,
             wall_time_s: 0.0,
             max_excursion_m: 0.0,
+            start_twist_rad,
+            pose_errors: None,
         })
     }
 
@@ -336,6 +352,15 @@ impl<C: HandController> Simulation<C> {
         let progress = self.controller.progress();
         let rotation = self.tracker.rotation();
         let time = self.scene.time_s();
+        if let Some(estimate) = &progress.object_estimate {
+            let truth = planar_truth(
+                &self.scene.bar_pose(),
+                self.start_twist_rad + rotation as f32,
+            );
+            self.pose_errors
+                .get_or_insert_with(PoseErrorTracker::default)
+                .add(&estimate.error_against(&truth));
+        }
         if progress.regrasp != self.open.index {
             if self.open.index > 0 {
                 self.close(time, rotation, contacts);
@@ -509,6 +534,7 @@ impl<C: HandController> Simulation<C> {
             translation_per_revolution_m: (revolutions >= 1.0)
                 .then(|| translation_m / revolutions as f32),
             max_excursion_m: self.max_excursion_m,
+            pose_estimate_error: self.pose_errors.map(|t| t.summary()),
             sim_time_s: self.scene.time_s(),
             steps: self.scene.steps(),
             wall_time_s: self.wall_time_s,

@@ -23,14 +23,18 @@
 
 use nalgebra::Vector3;
 use twirl_core::angle::wrap_angle;
-use twirl_servo::force_servo::{DistalHold, ForceServo, HandInput, HandOutput, ServoConfig};
-use twirl_servo::gait::{
-    Gait, GaitConfig, GaitStatus, PaperConfig, PaperGait, Phase, Senses, StaticsLabels,
+use twirl_servo::force_servo::{
+    DistalHold, ForceServo, HandInput, HandOutput, HandPose, ServoConfig,
 };
+use twirl_servo::gait::{
+    Gait, GaitConfig, GaitStatus, PaperConfig, PaperGait, Phase, Roles, Senses, StaticsLabels,
+};
+use twirl_servo::pose_estimate::{PoseEstimate, PoseEstimator};
 
 use crate::config::{HandLayoutKind, SimConfig};
 use crate::hand_setup::HandSetup;
 use crate::line_contact::{LineContactGains, hold_line_contacts};
+use crate::object_pose::twirl_plane;
 use crate::scene::Scene;
 use crate::sensors::JointSensors;
 use crate::simulation::{HandController, Progress, SlipLabels};
@@ -85,6 +89,69 @@ pub struct TwirlController {
     line_contacts: Option<[Vector3<f32>; 3]>,
     /// The paper's gait, when it drives the hand instead of the sweep.
     paper: Option<PaperGait>,
+    /// The bar's pose from the joint sensors alone, kept beside the paper
+    /// gait (which lifts and lands the fingers it follows).
+    pose: Option<PoseTracking>,
+}
+
+/// The pose estimate and what it last gave.
+#[derive(Debug, Clone, Copy)]
+struct PoseTracking {
+    estimator: PoseEstimator,
+    /// The last estimate; `None` once the estimator refused an input or an
+    /// event (it then stops: the gait does not depend on it).
+    estimate: Option<PoseEstimate>,
+    lost: bool,
+    /// The paper gait's phase at the last tick.
+    phase: Phase,
+}
+
+impl PoseTracking {
+    /// Tracking from the first grasp, all three fingers on their faces:
+    /// the gait's first tick lifts H as any regrasp's does.
+    fn new(estimator: PoseEstimator) -> Self {
+        Self {
+            estimator,
+            estimate: None,
+            lost: false,
+            phase: Phase::Slip,
+        }
+    }
+
+    /// Follows the paper gait's lifts and landings (the face each finger
+    /// holds comes from the gait, never from the contacts), then updates
+    /// from the fingertips of the sensed `pose`.
+    fn update(&mut self, gait: &PaperGait, pose: &HandPose) {
+        if self.lost {
+            return;
+        }
+        let phase = gait.phase();
+        let Roles { h, q, .. } = gait.roles();
+        let mut event = Ok(());
+        if phase != self.phase {
+            event = match phase {
+                Phase::Lift => self.estimator.release(h),
+                // The pusher lands on the roller's face.
+                Phase::Slip => self
+                    .estimator
+                    .faces()
+                    .get(q)
+                    .copied()
+                    .flatten()
+                    .map_or(Ok(()), |face| self.estimator.land(h, face)),
+                _ => Ok(()),
+            };
+            self.phase = phase;
+        }
+        let (tips, angles) = twirl_plane().fingertips(&pose.kinematics);
+        match event.and_then(|()| self.estimator.update(&tips, &angles)) {
+            Ok(estimate) => self.estimate = Some(estimate),
+            Err(_) => {
+                self.lost = true;
+                self.estimate = None;
+            }
+        }
+    }
 }
 
 fn polar(v: &Vector3<f32>) -> f32 {
@@ -160,6 +227,7 @@ impl TwirlController {
             line_contacts: (layout == HandLayoutKind::StanfordJpl)
                 .then(|| pose.kinematics.map(|k| k.distal_direction)),
             paper: None,
+            pose: None,
         })
     }
 
@@ -176,6 +244,11 @@ impl TwirlController {
         let gait =
             PaperGait::new(paper, &Senses::from_pose(&pose)).map_err(|e| format!("{e:?}"))?;
         c.status = gait.gait_status();
+        // A bar the estimator does not know (a general polygon) runs
+        // without an estimate.
+        c.pose = crate::object_pose::pose_estimator(scene)
+            .ok()
+            .map(PoseTracking::new);
         c.paper = Some(gait);
         Ok(c)
     }
@@ -239,6 +312,9 @@ impl HandController for TwirlController {
                 .map_err(|e| format!("{e:?}"))?;
             self.last_output = Some(out);
             self.status = paper.gait_status();
+            if let Some(tracking) = &mut self.pose {
+                tracking.update(paper, &pose);
+            }
             return Ok(out.torques().map(Into::into));
         }
         let mut setpoints = self
@@ -292,6 +368,7 @@ impl HandController for TwirlController {
                 commanded_load: paper
                     .slip_load()
                     .map(|(f1r_n, f3_n)| crate::simulation::CommandedLoad { f1r_n, f3_n }),
+                object_estimate: self.pose.and_then(|t| t.estimate),
             };
         }
         let slip_phase = match self.status.statics {

@@ -5,6 +5,7 @@ use std::fmt;
 
 use serde::Serialize;
 use twirl_sim::Summary;
+use twirl_sim::object_pose::PoseErrorSummary;
 
 /// One regrasp, ground truth.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -76,12 +77,60 @@ pub struct RunSummary {
     /// The bar's displacement over each whole revolution (six regrasps), mm: from the
     /// start of the revolution's first regrasp to the end of its sixth.
     pub displacement_per_revolution_mm: Vec<f64>,
+    /// The controller's estimate of the bar's pose from its joint sensors
+    /// alone, against ground truth: left out when the controller keeps none
+    /// (the sweep gait).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pose_estimate_error: Option<PoseEstimateErrorSummary>,
     /// Physics steps taken.
     pub steps: u64,
     /// Whether Ctrl-C stopped the run.
     pub interrupted: bool,
     /// Per regrasp, in full.
     pub regrasps: Vec<RegraspSummary>,
+}
+
+/// The pose estimate's error over a run, RMS and worst of each part: the
+/// angle and the centre across the held faces are observed from the
+/// fingertips; along the faces the centre is carried (dead reckoning), so
+/// its error is a drift, reported apart.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PoseEstimateErrorSummary {
+    /// Controller ticks compared.
+    pub samples: u64,
+    /// Angle error, RMS and worst, degrees.
+    pub angle_rms_deg: f64,
+    /// Worst angle error, degrees.
+    pub angle_worst_deg: f64,
+    /// Centre error across the held faces, RMS, mm.
+    pub across_rms_mm: f64,
+    /// Worst across the faces, mm.
+    pub across_worst_mm: f64,
+    /// Centre error along the held faces (carried), RMS, mm.
+    pub along_rms_mm: f64,
+    /// Worst along the faces, mm.
+    pub along_worst_mm: f64,
+    /// Whole centre error, RMS, mm.
+    pub position_rms_mm: f64,
+    /// Worst whole centre error, mm.
+    pub position_worst_mm: f64,
+}
+
+impl PoseEstimateErrorSummary {
+    fn new(e: &PoseErrorSummary) -> Self {
+        let mm = |m: f32| f64::from(m) * 1e3;
+        Self {
+            samples: e.samples,
+            angle_rms_deg: f64::from(e.angle_rad.rms).to_degrees(),
+            angle_worst_deg: f64::from(e.angle_rad.worst).to_degrees(),
+            across_rms_mm: mm(e.across_m.rms),
+            across_worst_mm: mm(e.across_m.worst),
+            along_rms_mm: mm(e.along_m.rms),
+            along_worst_mm: mm(e.along_m.worst),
+            position_rms_mm: mm(e.position_m.rms),
+            position_worst_mm: mm(e.position_m.worst),
+        }
+    }
 }
 
 impl RunSummary {
@@ -134,6 +183,10 @@ impl RunSummary {
                 .map(|m| f64::from(m) * 1e3),
             max_excursion_mm: f64::from(s.max_excursion_m) * 1e3,
             displacement_per_revolution_mm: per_revolution(s),
+            pose_estimate_error: s
+                .pose_estimate_error
+                .as_ref()
+                .map(PoseEstimateErrorSummary::new),
             steps: s.steps,
             interrupted,
             regrasps,
@@ -219,6 +272,19 @@ impl fmt::Display for RunSummary {
             "translation  {:.2} mm from the start, {:.2} mm at most",
             self.net_slip_mm, self.max_excursion_mm
         )?;
+        if let Some(e) = &self.pose_estimate_error {
+            writeln!(
+                f,
+                "estimate     from the joint sensors: angle {:.2} deg RMS ({:.2} worst), across \
+                 the faces {:.2} mm ({:.2}), along them (carried) {:.2} mm ({:.2})",
+                e.angle_rms_deg,
+                e.angle_worst_deg,
+                e.across_rms_mm,
+                e.across_worst_mm,
+                e.along_rms_mm,
+                e.along_worst_mm
+            )?;
+        }
         write!(
             f,
             "time         {:.2} s simulated in {:.2} s ({:.1}x real time, {:.0} steps/s)",

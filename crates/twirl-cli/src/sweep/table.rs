@@ -425,6 +425,7 @@ mod tests {
             real_time_factor: 7.5,
             translation_per_revolution_mm: None,
             max_excursion_mm: 1.0,
+            pose_estimate_error: None,
             displacement_per_revolution_mm: Vec::new(),
             steps: 15_000,
             interrupted: false,
