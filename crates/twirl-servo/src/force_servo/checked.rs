@@ -32,9 +32,43 @@ pub struct CheckedSetpoints<'a> {
 impl<'a> CheckedSetpoints<'a> {
     /// Checks `setpoints` (fingers 0, 1, 2 in order).
     ///
+    /// One branch-free pass over the three set points first (a sum of
+    /// their values for finiteness, their sign bits for the ranges, the
+    /// orientations' bits for identity and bounds): when it passes, every
+    /// exact check passes. When it doubts anything, the exact checks run,
+    /// finger by finger, and decide.
+    ///
     /// # Errors
     /// The first bad set point's [`ServoError`], as the tick would report it.
+    #[inline]
     pub fn new(setpoints: &'a [FingerSetpoint; 3]) -> Result<Self, ServoError> {
+        let [a, b, c] = setpoints;
+        let mut pass = Screen {
+            sum: 0.0,
+            signs: 0,
+            fingers_ok: true,
+        };
+        let rotated = [pass.finger(0, a), pass.finger(1, b), pass.finger(2, c)];
+        if pass.passed() {
+            Ok(Self {
+                setpoints,
+                theta_o: [
+                    wrapped(a.spherical.theta_o),
+                    wrapped(b.spherical.theta_o),
+                    wrapped(c.spherical.theta_o),
+                ],
+                rotated,
+            })
+        } else {
+            Self::new_exact(setpoints)
+        }
+    }
+
+    /// The exact checks, finger by finger, and the theta wrap: where the
+    /// cheap pass doubts.
+    #[cold]
+    #[inline(never)]
+    fn new_exact(setpoints: &'a [FingerSetpoint; 3]) -> Result<Self, ServoError> {
         let mut checked = Self {
             setpoints,
             theta_o: [0.0; 3],
@@ -43,13 +77,7 @@ impl<'a> CheckedSetpoints<'a> {
         for (finger, s) in setpoints.iter().enumerate() {
             checked.rotated[finger] =
                 check_setpoint(finger, s).map_err(|kind| ServoError { finger, kind })?;
-            let theta_o = s.spherical.theta_o;
-            checked.theta_o[finger] = if theta_o.abs() < core::f32::consts::PI {
-                // What wrap_angle returns here, without its remainder.
-                theta_o
-            } else {
-                wrap_angle(theta_o)
-            };
+            checked.theta_o[finger] = wrapped(s.spherical.theta_o);
         }
         Ok(checked)
     }
@@ -58,6 +86,93 @@ impl<'a> CheckedSetpoints<'a> {
     pub fn setpoints(&self) -> &'a [FingerSetpoint; 3] {
         self.setpoints
     }
+}
+
+/// `theta` (finite) wrapped into (-pi, pi] as [`wrap_angle`] wraps it,
+/// without its remainder where the answer is plain.
+#[inline(always)]
+fn wrapped(theta: f32) -> f32 {
+    use core::f32::consts::PI;
+    let magnitude = theta.abs();
+    if magnitude < PI {
+        theta
+    } else if magnitude == PI {
+        // wrap_angle(-pi) is pi (-pi + 2 pi rounds to pi).
+        PI
+    } else {
+        wrap_angle(theta)
+    }
+}
+
+/// The cheap pass of [`CheckedSetpoints::new`], accumulated over the
+/// fingers. It can only err on the safe side: a sum of finite values that
+/// overflows, a gain or distance of -0.0, an orientation entry of
+/// magnitude 2 or more all fail it, and the exact checks then decide.
+struct Screen {
+    /// Every value that must be finite, summed: NaN or infinite when one
+    /// is (or when the sum overflows).
+    sum: f32,
+    /// The OR of the bits of every value that must be >= 0: bit 31 set
+    /// when one is negative. Also set by an orientation entry that is not
+    /// finite or has magnitude 2 or more.
+    signs: u32,
+    /// No origin names the finger itself or no finger.
+    fingers_ok: bool,
+}
+
+impl Screen {
+    /// Whether every exact check passes (and the orientation test holds).
+    #[inline(always)]
+    fn passed(&self) -> bool {
+        sum_is_finite(self.sum) && self.signs >> 31 == 0 && self.fingers_ok
+    }
+
+    /// Adds finger `finger`'s set point; returns whether its frame is
+    /// turned (meaningful when the pass passes).
+    #[inline(always)]
+    fn finger(&mut self, finger: usize, s: &FingerSetpoint) -> bool {
+        match s.origin {
+            Origin::World(p) => self.sum += p.x + p.y + p.z,
+            Origin::Fingertip(index) => self.fingers_ok &= index != finger && index <= 2,
+            Origin::ObjectCentre => {}
+        }
+        let sp = &s.spherical;
+        let (b, k) = (&sp.bias, &sp.stiffness);
+        self.sum += sp.r_o + sp.theta_o + sp.phi_o + sp.damping + b.x + b.y + b.z + k.x + k.y + k.z;
+        // r_o, phi_o in [0, pi], |theta_o| < pi (else it wraps), gains >= 0.
+        self.signs |= sp.r_o.to_bits()
+            | sp.phi_o.to_bits()
+            | (core::f32::consts::PI - sp.phi_o).to_bits()
+            | sp.damping.to_bits()
+            | k.x.to_bits()
+            | k.y.to_bits()
+            | k.z.to_bits();
+        if let Some(hold) = &s.distal {
+            let d = &hold.direction;
+            let (k, b) = (hold.stiffness_nm_per_rad, hold.damping_nms_per_rad);
+            self.sum += d.x + d.y + d.z + k + b;
+            self.signs |= k.to_bits() | b.to_bits();
+        }
+        let (turned, entries) = orientation_bits(s.orientation.matrix());
+        // Bit 30 of an entry is set for |v| >= 2, infinity and NaN: shifted
+        // to bit 31, it fails the pass.
+        self.signs |= entries << 1;
+        turned
+    }
+}
+
+/// Whether `m` is turned (not the identity bit for bit, as [`is_identity`]
+/// tests), and the OR of the entries' bits: bit 30 clear in it when
+/// every entry is finite and below 2 in magnitude (exponent bits below
+/// 128).
+#[inline(always)]
+fn orientation_bits(m: &Matrix3<f32>) -> (bool, u32) {
+    let b = |i: usize| m.as_slice().get(i).map_or(u32::MAX, |v| v.to_bits());
+    let one = 1.0_f32.to_bits();
+    let off = b(1) | b(2) | b(3) | b(5) | b(6) | b(7);
+    let (d0, d4, d8) = (b(0), b(4), b(8));
+    let turned = (off | (d0 ^ one) | (d4 ^ one) | (d8 ^ one)) != 0;
+    (turned, off | d0 | d4 | d8)
 }
 
 /// Whether `m` is the identity bit for bit (a -0.0 entry counts as turned:
@@ -137,4 +252,124 @@ fn check_distal(hold: &DistalHold) -> Result<(), ServoErrorKind> {
         return Ok(());
     }
     distal_checks(hold).map_err(|(field, value)| ServoErrorKind::Input { field, value })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f32::consts::PI;
+    use nalgebra::Rotation3;
+    use proptest::prelude::*;
+    use std::format;
+    use twirl_core::proptest_strategies::wild_f32;
+
+    /// The cheap wrap is wrap_angle's, bit for bit, at and around +-pi.
+    #[test]
+    fn wrapped_is_wrap_angle() {
+        let next = |x: f32, d: i32| f32::from_bits((x.to_bits() as i32 + d) as u32);
+        for theta in [
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            next(PI, -1),
+            next(PI, 1),
+            next(-PI, -1),
+            next(-PI, 1),
+            3.0 * PI,
+            -7.5,
+            1.0e4,
+            -1.0e30,
+        ] {
+            assert_eq!(
+                wrapped(theta).to_bits(),
+                wrap_angle(theta).to_bits(),
+                "{theta}"
+            );
+        }
+    }
+
+    /// A value the checks care about at its edge: zeros of both signs, pi
+    /// and just past it, negatives, non-finite and huge values.
+    fn edgy_f32() -> BoxedStrategy<f32> {
+        prop_oneof![
+            4 => wild_f32(),
+            1 => prop_oneof![
+                Just(0.0),
+                Just(-0.0),
+                Just(PI),
+                Just(-PI),
+                Just(PI + 1e-6),
+                Just(-1.0),
+                Just(1.0),
+                Just(2.0),
+                Just(f32::MAX),
+            ],
+        ]
+        .boxed()
+    }
+
+    fn setpoint_from(v: &[f32], tag: u8) -> FingerSetpoint {
+        let origin = match tag % 5 {
+            0 => Origin::World(Vector3::new(v[0], v[1], v[2])),
+            1 => Origin::ObjectCentre,
+            t => Origin::Fingertip(usize::from(t - 2) + usize::from(tag >= 128)),
+        };
+        let spherical = SphericalSetpoint {
+            r_o: v[3],
+            theta_o: v[4],
+            phi_o: v[5],
+            bias: Vector3::new(v[6], v[7], v[8]),
+            stiffness: Vector3::new(v[9], v[10], v[11]),
+            damping: v[12],
+        };
+        // Half the frames the identity, half any matrix at all.
+        let orientation = if tag & 8 == 0 {
+            Rotation3::identity()
+        } else {
+            Rotation3::from_matrix_unchecked(Matrix3::from_column_slice(&v[13..22]))
+        };
+        let distal = (tag & 16 != 0).then_some(DistalHold {
+            direction: Vector3::new(v[22], v[23], v[24]),
+            stiffness_nm_per_rad: v[25],
+            damping_nms_per_rad: v[26],
+        });
+        FingerSetpoint {
+            orientation,
+            distal,
+            ..FingerSetpoint::new(origin, spherical)
+        }
+    }
+
+    proptest! {
+        /// The cheap pass decides as the exact checks do: the same error,
+        /// or the same wrapped theta_o and turned frames.
+        #[test]
+        fn one_pass_is_the_exact_checks(
+            values in prop::collection::vec(edgy_f32(), 81),
+            tags in prop::array::uniform3(any::<u8>()),
+            plain in prop::array::uniform3(any::<bool>()),
+        ) {
+            let setpoints: [FingerSetpoint; 3] = core::array::from_fn(|f| {
+                let mut s = setpoint_from(&values[27 * f..27 * (f + 1)], tags[f]);
+                if plain[f] {
+                    // Mostly good values elsewhere, so that the pass is
+                    // tested on what it accepts too.
+                    s.spherical = SphericalSetpoint {
+                        r_o: 0.05,
+                        theta_o: s.spherical.theta_o,
+                        phi_o: 1.5,
+                        bias: Vector3::new(1.0, -0.5, 0.25),
+                        stiffness: Vector3::new(50.0, 200.0, 800.0),
+                        damping: 0.5,
+                    };
+                }
+                s
+            });
+            let quick = CheckedSetpoints::new(&setpoints);
+            let exact = CheckedSetpoints::new_exact(&setpoints);
+            // Debug, so that a NaN in an error compares equal.
+            prop_assert_eq!(format!("{quick:?}"), format!("{exact:?}"));
+        }
+    }
 }
