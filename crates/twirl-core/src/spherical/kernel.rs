@@ -54,10 +54,13 @@ pub fn spherical_force_unchecked(
     // r_xy >= +0 (a square root of a sum of squares).
     let phi = atan2_upper(r_xy, rz);
     let mut d_theta = theta - theta_o;
-    if d_theta > core::f32::consts::PI {
-        d_theta = (d_theta - TAU_HI) - TAU_LO;
-    } else if d_theta <= -core::f32::consts::PI {
-        d_theta = (d_theta + TAU_HI) + TAU_LO;
+    // One comparison on the common path: |d| < pi needs no wrap.
+    if !(d_theta.abs() < core::f32::consts::PI) {
+        if d_theta > core::f32::consts::PI {
+            d_theta = (d_theta - TAU_HI) - TAU_LO;
+        } else if d_theta <= -core::f32::consts::PI {
+            d_theta = (d_theta + TAU_HI) + TAU_LO;
+        }
     }
     let d_phi = phi - setpoint.phi_o;
     // Eqs 15 and 16.

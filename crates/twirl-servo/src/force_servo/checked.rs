@@ -40,7 +40,7 @@ impl<'a> CheckedSetpoints<'a> {
     ///
     /// # Errors
     /// The first bad set point's [`ServoError`], as the tick would report it.
-    #[inline]
+    #[inline(always)]
     pub fn new(setpoints: &'a [FingerSetpoint; 3]) -> Result<Self, ServoError> {
         let [a, b, c] = setpoints;
         let mut pass = Screen {

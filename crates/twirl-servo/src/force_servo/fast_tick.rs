@@ -77,18 +77,19 @@ impl ForceServo {
     ) -> Option<[[f32; 3]; 3]> {
         let chains = self.chains.as_ref()?;
         let (q, q_dot) = (&input.joint_angles, &input.joint_velocities);
-        let mut angles = 0.0;
-        let mut rates = 0.0;
+        // One multiply-add a value: the squares of the angles, and the
+        // rates times zero (zero when finite, NaN otherwise).
+        let mut sum = 0.0;
         for (qf, rf) in q.iter().zip(q_dot) {
             for (a, r) in qf.iter().zip(rf) {
-                angles += a.abs();
-                rates += r;
+                sum += a * a;
+                sum += r * 0.0;
             }
         }
-        // False for any NaN, an infinite angle or rate, or an angle sum
-        // beyond the bounded sine's range.
-        let in_range = angles + rates * 0.0 <= REDUCTION_LIMIT;
-        if !in_range {
+        // False for any NaN, an infinite angle or rate, or an angle beyond
+        // the bounded sine's range (a sum of squares at most the limit's
+        // square bounds every angle by the limit).
+        if !(sum <= REDUCTION_LIMIT * REDUCTION_LIMIT) {
             return None;
         }
         let postures = [
