@@ -3,12 +3,12 @@
 
 Runs the release harness under QEMU one instruction a block
 (`-singlestep -d exec,nochain`), counts every executed address inside
-`ForceServo::tick_torques` and `CheckedSetpoints::new`, and names each by
-the innermost function it was inlined from (llvm-symbolizer). Prints
-instructions per golden case (the harness runs each numeric case
-REPEATS + 1 times through the tick and REPEATS more through the checks
-alone, and the whole loop adds LOOP_FORCE_TICKS; the bad inputs' few
-runs are left in). Build first: firmware/run.sh.
+`ForceServo::tick_torques` and `tick::check` (`CheckedSetpoints::new`,
+inlined there), and names each by the innermost function it was inlined
+from (llvm-symbolizer). Prints instructions per golden case (the harness
+runs each numeric case REPEATS + 1 times through the tick, and the whole
+loop adds LOOP_FORCE_TICKS; REPEATS times through the checks alone; the
+bad inputs' few runs are left in). Build first: firmware/run.sh.
 
 Needs qemu-system-arm, llvm-objdump and llvm-symbolizer (Debian's `llvm`).
 Usage: firmware/profile.py
@@ -45,7 +45,7 @@ def main():
     numeric = len(re.findall(r"^torque 0:", text, re.M))
     runs = {
         "tick_torques": numeric * (REPEATS + 1) + LOOP_FORCE_TICKS,
-        "CheckedSetpoints::new": numeric * (2 * REPEATS + 1) + LOOP_FORCE_TICKS,
+        "twirl_firmware::tick::check": numeric * REPEATS,
     }
     counts = collections.Counter()
     with tempfile.TemporaryDirectory() as tmp:

@@ -20,7 +20,9 @@ const TAU_LO: f32 = -1.748_455_5e-7;
 /// has v (turning both back to the world gives the same `k_v v`), and
 /// turns the rest. `None` where the checked call must
 /// decide: the fingertip within [`MIN_RADIUS_M`] of the origin, or r on the
-/// polar axis (`sin phi <= POLE_SIN_PHI`). A result may overflow to
+/// polar axis (`sin phi <= POLE_SIN_PHI`), or within [`MIN_RADIUS_M`] of
+/// either (one comparison tests both: `r_xy > POLE_SIN_PHI |r| +
+/// MIN_RADIUS_M`). A result may overflow to
 /// infinity or NaN for huge finite inputs: the caller checks it.
 ///
 /// The same equations as the checked call, arranged to cost less:
@@ -46,8 +48,12 @@ pub fn spherical_force_unchecked(
     let r_xy_sq = rx * rx + ry * ry;
     let norm = twirl_fpu::sqrt(r_xy_sq + rz * rz);
     let r_xy = twirl_fpu::sqrt(r_xy_sq);
-    // Also false for NaN: the checked call names what is wrong.
-    if !(norm >= MIN_RADIUS_M && r_xy > POLE_SIN_PHI * norm) {
+    // One comparison for both: r_xy > POLE_SIN_PHI |r| + MIN_RADIUS_M puts
+    // r off the polar axis and, as |r| >= r_xy, off the origin (the
+    // rounded sum is no smaller than either term). Also false for NaN: the
+    // checked call names what is wrong, and decides the few cases within
+    // MIN_RADIUS_M of the threshold.
+    if !(r_xy > POLE_SIN_PHI * norm + MIN_RADIUS_M) {
         return None;
     }
     let theta = atan2_finite(ry, rx);
