@@ -109,12 +109,12 @@ fn wrapped(theta: f32) -> f32 {
 /// overflows, a gain or distance of -0.0, an orientation entry of
 /// magnitude 2 or more all fail it, and the exact checks then decide.
 struct Screen {
-    /// Every value that must be finite, summed: NaN or infinite when one
-    /// is (or when the sum overflows).
+    /// The values that must be finite and have no range, summed: NaN or
+    /// infinite when one is (or when the sum overflows).
     sum: f32,
-    /// The OR of the bits of every value that must be >= 0: bit 31 set
-    /// when one is negative. Also set by an orientation entry that is not
-    /// finite or has magnitude 2 or more.
+    /// Bit 31 set when a value with a range is out of it (not finite, or
+    /// negative, -0.0 included) or an orientation entry is not finite or
+    /// has magnitude 2 or more.
     signs: u32,
     /// No origin names the finger itself or no finger.
     fingers_ok: bool,
@@ -138,20 +138,20 @@ impl Screen {
         }
         let sp = &s.spherical;
         let (b, k) = (&sp.bias, &sp.stiffness);
-        self.sum += sp.r_o + sp.theta_o + sp.phi_o + sp.damping + b.x + b.y + b.z + k.x + k.y + k.z;
-        // r_o, phi_o in [0, pi], |theta_o| < pi (else it wraps), gains >= 0.
-        self.signs |= sp.r_o.to_bits()
-            | sp.phi_o.to_bits()
-            | (core::f32::consts::PI - sp.phi_o).to_bits()
-            | sp.damping.to_bits()
-            | k.x.to_bits()
-            | k.y.to_bits()
-            | k.z.to_bits();
+        self.sum += sp.theta_o + b.x + b.y + b.z;
+        // r_o, the gains >= 0 and finite, phi_o in [0, pi], all on their
+        // bits (bit 31 set when one is not).
+        self.signs |= finite_nonnegative(sp.r_o)
+            | finite_nonnegative(sp.damping)
+            | finite_nonnegative(k.x)
+            | finite_nonnegative(k.y)
+            | finite_nonnegative(k.z)
+            | polar_angle(sp.phi_o);
         if let Some(hold) = &s.distal {
             let d = &hold.direction;
-            let (k, b) = (hold.stiffness_nm_per_rad, hold.damping_nms_per_rad);
-            self.sum += d.x + d.y + d.z + k + b;
-            self.signs |= k.to_bits() | b.to_bits();
+            self.sum += d.x + d.y + d.z;
+            self.signs |= finite_nonnegative(hold.stiffness_nm_per_rad)
+                | finite_nonnegative(hold.damping_nms_per_rad);
         }
         let (turned, entries) = orientation_bits(s.orientation.matrix());
         // Bit 30 of an entry is set for |v| >= 2, infinity and NaN: shifted
@@ -159,6 +159,24 @@ impl Screen {
         self.signs |= entries << 1;
         turned
     }
+}
+
+/// Bit 31 clear exactly when `v` is finite with its sign bit clear (+0.0
+/// up to f32::MAX): `v`'s own sign bit, or the carry of an exponent of
+/// all ones into it.
+#[inline(always)]
+fn finite_nonnegative(v: f32) -> u32 {
+    let bits = v.to_bits();
+    bits | bits.wrapping_add(0x0080_0000)
+}
+
+/// Bit 31 clear exactly when `phi` is in [+0.0, pi]: for a sign bit clear
+/// the bits order as the values do, so `PI - phi` on the bits wraps (and
+/// sets bit 31) past pi, NaN and infinity included.
+#[inline(always)]
+fn polar_angle(phi: f32) -> u32 {
+    let bits = phi.to_bits();
+    bits | core::f32::consts::PI.to_bits().wrapping_sub(bits)
 }
 
 /// Whether `m` is turned (not the identity bit for bit, as [`is_identity`]
