@@ -53,7 +53,8 @@ pub fn spherical_force_unchecked(
     // rounded sum is no smaller than either term). Also false for NaN: the
     // checked call names what is wrong, and decides the few cases within
     // MIN_RADIUS_M of the threshold.
-    if !(r_xy > POLE_SIN_PHI * norm + MIN_RADIUS_M) {
+    let clear = r_xy > POLE_SIN_PHI * norm + MIN_RADIUS_M;
+    if !clear {
         return None;
     }
     let theta = atan2_finite(ry, rx);
@@ -61,7 +62,7 @@ pub fn spherical_force_unchecked(
     let phi = atan2_upper(r_xy, rz);
     let mut d_theta = theta - theta_o;
     // One comparison on the common path: |d| < pi needs no wrap.
-    if !(d_theta.abs() < core::f32::consts::PI) {
+    if d_theta.abs() >= core::f32::consts::PI {
         if d_theta > core::f32::consts::PI {
             d_theta = (d_theta - TAU_HI) - TAU_LO;
         } else if d_theta <= -core::f32::consts::PI {

@@ -89,7 +89,8 @@ impl ForceServo {
         // False for any NaN, an infinite angle or rate, or an angle beyond
         // the bounded sine's range (a sum of squares at most the limit's
         // square bounds every angle by the limit).
-        if !(sum <= REDUCTION_LIMIT * REDUCTION_LIMIT) {
+        let in_range = sum <= REDUCTION_LIMIT * REDUCTION_LIMIT;
+        if !in_range {
             return None;
         }
         let postures = [
