@@ -131,7 +131,11 @@ impl ForceServo {
         let s = setpoints.setpoints().get(f)?;
         let origin = match s.origin {
             Origin::World(p) => p,
-            Origin::Fingertip(j) => *fingertips.tips.get(j)?,
+            // By constant index, so that the tips need not sit in memory.
+            Origin::Fingertip(0) => fingertips.tips[0],
+            Origin::Fingertip(1) => fingertips.tips[1],
+            Origin::Fingertip(2) => fingertips.tips[2],
+            Origin::Fingertip(_) => return None,
             Origin::ObjectCentre => {
                 let object = input.object.as_ref()?;
                 let (c, v) = (&object.pose.translation.vector, &object.velocity);
