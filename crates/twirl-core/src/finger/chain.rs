@@ -350,16 +350,16 @@ impl FingerChain {
             Local::StanfordJpl {
                 s1, c1, s23, c23, ..
             } => {
-                // d = (c23, s1 s23, -c1 s23); w = (w1, c1 w23, s1 w23).
-                let (dy, dz) = (s1 * s23, -c1 * s23);
-                let w23 = w2 + w3;
-                let m = Vector3::new(
-                    k * (dy * t.z - dz * t.y) - b * w1,
-                    k * (dz * t.x - c23 * t.z) - b * (c1 * w23),
-                    k * (c23 * t.y - dy * t.x) - b * (s1 * w23),
-                );
-                let hinge = c1 * m.y + s1 * m.z;
-                Vector3::new(m.x, hinge, hinge)
+                // d = (c23, s1 s23, -c1 s23); w = (w1, c1 w23, s1 w23); the
+                // hinge axes (0, c1, s1). W^T M is then (M_x, a . M, a . M)
+                // with a . M multiplied out, c1^2 + s1^2 = 1:
+                //   M_x   = k s23 (c1 t_y + s1 t_z) - b w1
+                //   a . M = k (c23 (s1 t_y - c1 t_z) - s23 t_x) - b w23
+                let across = s1 * t.y - c1 * t.z;
+                let along = c1 * t.y + s1 * t.z;
+                let m_x = k * (s23 * along) - b * w1;
+                let hinge = k * (c23 * across - s23 * t.x) - b * (w2 + w3);
+                Vector3::new(m_x, hinge, hinge)
             }
             Local::Planar { distal: [c, s], .. } => {
                 // d = (c, s, 0), w = (0, 0, w1 + w2 + w3): only M_z turns
