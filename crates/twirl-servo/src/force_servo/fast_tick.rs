@@ -2,7 +2,7 @@
 //! beforehand, one cheap pass over the sensors.
 
 use nalgebra::Vector3;
-use twirl_core::finger::{ChainPosture, rotate, rotate_back};
+use twirl_core::finger::{ChainPosture, FingerChain, rotate, rotate_back};
 use twirl_core::spherical::spherical_force_unchecked;
 use twirl_core::trig::REDUCTION_LIMIT;
 
@@ -99,16 +99,10 @@ impl ForceServo {
             chains[2].posture(&q[2]),
         ];
         let tips = [postures[0].tip, postures[1].tip, postures[2].tip];
-        // In each finger's base frame: eq 19's damping and eq 20 are
-        // formed there, and only a fingertip origin's velocity turns.
-        let velocities = [
-            chains[0].tip_velocity_in_base(&postures[0], &q_dot[0]),
-            chains[1].tip_velocity_in_base(&postures[1], &q_dot[1]),
-            chains[2].tip_velocity_in_base(&postures[2], &q_dot[2]),
-        ];
         let fingertips = Fingertips {
             tips: &tips,
-            velocities: &velocities,
+            postures: &postures,
+            rates: q_dot,
         };
         let t0 = self.finger_torques(0, &postures[0], &fingertips, input, setpoints)?;
         let t1 = self.finger_torques(1, &postures[1], &fingertips, input, setpoints)?;
@@ -127,7 +121,8 @@ impl ForceServo {
         input: &HandInput,
         setpoints: &CheckedSetpoints<'_>,
     ) -> Option<Vector3<f32>> {
-        let chain = self.chains.as_ref()?.get(f)?;
+        let chains = self.chains.as_ref()?;
+        let chain = chains.get(f)?;
         let s = setpoints.setpoints().get(f)?;
         let origin = match s.origin {
             Origin::World(p) => p,
@@ -145,14 +140,19 @@ impl ForceServo {
                 *c
             }
         };
-        let mut velocity = *fingertips.velocities.get(f)?;
+        // In the finger's base frame: eq 19's damping and eq 20 are formed
+        // there, and only a fingertip origin's velocity turns.
+        let mut velocity = chain.tip_velocity_in_base(posture, fingertips.rates.get(f)?);
         if s.damping_reference == DampingReference::Origin {
             let origin_velocity = match s.origin {
                 Origin::World(_) => None,
-                Origin::Fingertip(j) => {
-                    let other = self.chains.as_ref()?.get(j)?;
-                    Some(other.in_world(fingertips.velocities.get(j)?))
-                }
+                // Formed here, by constant index, as the tips are picked.
+                Origin::Fingertip(j) => match j {
+                    0 => fingertips.velocity_in_world(chains, 0),
+                    1 => fingertips.velocity_in_world(chains, 1),
+                    2 => fingertips.velocity_in_world(chains, 2),
+                    _ => return None,
+                },
                 Origin::ObjectCentre => Some(input.object.as_ref()?.velocity),
             };
             if let Some(v) = origin_velocity {
@@ -193,9 +193,21 @@ impl ForceServo {
     }
 }
 
-/// Every fingertip (world) and its velocity (in its finger's base frame):
-/// where a finger's origin may sit.
+/// Every fingertip (world), posture and joint rates: where a finger's
+/// origin may sit and how fast it moves.
 struct Fingertips<'a> {
     tips: &'a [Vector3<f32>; 3],
-    velocities: &'a [Vector3<f32>; 3],
+    postures: &'a [ChainPosture; 3],
+    rates: &'a [[f32; 3]; 3],
+}
+
+impl Fingertips<'_> {
+    /// Finger `j`'s fingertip velocity in the world (m/s): called with a
+    /// constant `j`, so that the postures need not sit in memory for an
+    /// index chosen at run time.
+    #[inline(always)]
+    fn velocity_in_world(&self, chains: &[FingerChain; 3], j: usize) -> Option<Vector3<f32>> {
+        let (chain, posture) = (chains.get(j)?, self.postures.get(j)?);
+        Some(chain.tip_velocity(posture, self.rates.get(j)?))
+    }
 }
