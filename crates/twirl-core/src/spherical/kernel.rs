@@ -76,14 +76,16 @@ pub fn spherical_force_unchecked(
     let f_theta = setpoint.bias.y + k.y * (r_xy * d_theta);
     let f_phi = setpoint.bias.z + k.z * (norm * d_phi);
     // Eqs 18 and 19.
+    // e_theta = (-r_y, r_x, 0) / r_xy and e_phi's horizontal part
+    // (r_x, r_y) cos phi / r_xy share the divisor: F_theta and F_phi cos phi
+    // are divided by r_xy once, then scale the components.
     let (inv_norm, inv_xy) = (1.0 / norm, 1.0 / r_xy);
-    let (cos_theta, sin_theta) = (rx * inv_xy, ry * inv_xy);
-    let (sin_phi, cos_phi) = (r_xy * inv_norm, rz * inv_norm);
     let along_r = f_r * inv_norm;
-    let phi_xy = f_phi * cos_phi;
+    let across = f_theta * inv_xy;
+    let horizontal = along_r + f_phi * (rz * inv_norm) * inv_xy;
     Some(Vector3::new(
-        rx * along_r - sin_theta * f_theta + cos_theta * phi_xy,
-        ry * along_r + cos_theta * f_theta + sin_theta * phi_xy,
-        rz * along_r - sin_phi * f_phi,
+        rx * horizontal - ry * across,
+        ry * horizontal + rx * across,
+        rz * along_r - (r_xy * inv_norm) * f_phi,
     ))
 }
