@@ -144,11 +144,16 @@ pub(crate) fn atan2_upper(y: f32, x: f32) -> f32 {
 }
 
 /// The angle of `(x, ay)` for `ay >= +0`, in [0, pi].
+///
+/// `n pi/4 + atan(t)` with `t` in [-1, 1]: `t = ay / x` (n = 0, or 4 for
+/// x < 0) off the steep octants, `t = -x / ay` (n = 2) on them. The signs
+/// ride in the ratio, as atan's polynomial is odd (negating t negates it
+/// exactly), so no branch negates the result: the same value, bit for bit,
+/// as `n pi/4 +- atan(|t|)`.
 #[inline(always)]
 fn angle_of_upper(ay: f32, x: f32) -> f32 {
-    let ax = x.abs();
-    let steep = ay > ax;
-    let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
+    let steep = ay > x.abs();
+    let (num, den) = if steep { (-x, ay) } else { (ay, x) };
     let t = num / den;
     let z = t * t;
     let p = (((((((1.602_295e-3 * -z + 1.002_499_6e-2) * z - 2.944_527_4e-2) * z
@@ -163,19 +168,16 @@ fn angle_of_upper(ay: f32, x: f32) -> f32 {
         + 1.999_761_9e-1)
         * z
         - 3.333_326_3e-1;
-    let mut atan_t = t + t * (z * p);
-    let mut n = 0.0;
-    if steep {
-        // pi/2 - atan(t).
-        n = 2.0;
-        atan_t = -atan_t;
-    }
-    // pi - angle. (x = -0 only with y nonzero: steep, where pi/2 - 0 and
-    // pi - (pi/2 + 0) agree.)
-    if x < 0.0 {
-        n = 4.0 - n;
-        atan_t = -atan_t;
-    }
+    let atan_t = t + t * (z * p);
+    // pi/2 on the steep octants, pi left of them (x = -0 only with y
+    // nonzero: steep).
+    let n = if steep {
+        2.0
+    } else if x < 0.0 {
+        4.0
+    } else {
+        0.0
+    };
     n * PIO4_HI + (atan_t + n * PIO4_LO)
 }
 
