@@ -87,7 +87,7 @@ def main():
             by_function[label] += inside[pc]
         total = sum(by_function.values())
         print(f"{name}: {total / n_runs:.0f} instructions a call, mean over the golden cases")
-        for label, n in by_function.most_common(15):
+        for label, n in by_function.most_common(25):
             print(f"  {n / n_runs:6.0f}  {100 * n / total:4.1f} %  {label}")
 
 

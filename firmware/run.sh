@@ -12,14 +12,14 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 # Instructions for one three-finger servo tick with new set points, the
-# largest over the golden cases (README.md): 2,083 measured; a change
+# largest over the golden cases (README.md): 1,870 measured; a change
 # elsewhere in the binary moves it by up to about 40 through LTO's
 # layout, hence the margin. The checked ForceServo::tick takes about
 # 9,900, so a slide back to it fails here.
-TICK_BUDGET=2125
+TICK_BUDGET=1910
 # The largest base tick of the whole loop (the scheduler, the tendon
 # group, and the force group's sensing, gait update, checks and tick):
-# 20,960 measured.
+# 21,120 measured.
 BASE_TICK_BUDGET=21500
 TOLERANCE=1e-5
 

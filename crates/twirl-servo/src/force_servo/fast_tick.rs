@@ -20,8 +20,9 @@ impl ForceServo {
     /// The set points were checked when they entered
     /// ([`CheckedSetpoints::new`]). The sensor values are checked here in
     /// one pass: every joint velocity finite and every joint angle within
-    /// [`REDUCTION_LIMIT`] (a sum, so any NaN or infinity fails it), and the
-    /// result once more before it is written. The equations are those of
+    /// [`REDUCTION_LIMIT`] (one sum of the angles' squares and the rates
+    /// times zero, so any NaN or infinity fails it), and the result once
+    /// more before it is written. The equations are those of
     /// [`Self::tick`] in closed form: each finger's
     /// [`FingerChain`](twirl_core::finger::FingerChain), eqs 14-19 by
     /// [`spherical_force_unchecked`], the force limit, eq 20 (and the
