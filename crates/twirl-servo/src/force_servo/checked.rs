@@ -19,9 +19,10 @@ use super::setpoint::{DistalHold, FingerSetpoint, Origin};
 /// [`ForceServo::tick`](super::ForceServo::tick)'s own and fail with its
 /// errors: a set point [`SphericalSetpoint::validate`] refuses, an origin
 /// naming the finger itself or no finger, a non-finite world origin or
-/// orientation, a bad distal hold. Each is first tested by a cheap pass that
-/// can only err on the safe side (a sum that overflows, a gain of -0.0);
-/// the exact checks run when it does, and decide.
+/// orientation, a bad distal hold. All are first tested by one cheap pass
+/// that can only err on the safe side (a sum that overflows, a gain of
+/// -0.0, an orientation entry of magnitude 2 or more); the exact checks run
+/// when it does, and decide.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckedSetpoints<'a> {
     setpoints: &'a [FingerSetpoint; 3],
@@ -32,10 +33,10 @@ pub struct CheckedSetpoints<'a> {
 impl<'a> CheckedSetpoints<'a> {
     /// Checks `setpoints` (fingers 0, 1, 2 in order).
     ///
-    /// One branch-free pass over the three set points first (a sum of
-    /// their values for finiteness, their sign bits for the ranges, the
-    /// orientations' bits for identity and bounds): when it passes, every
-    /// exact check passes. When it doubts anything, the exact checks run,
+    /// One branch-free pass over the three set points first (a sum of the
+    /// values with no range for finiteness; the bits of those with one:
+    /// finite and >= 0, phi_o in [0, pi]; the orientations' bits for
+    /// identity and bounds): when it passes, every exact check passes. When it doubts anything, the exact checks run,
     /// finger by finger, and decide.
     ///
     /// # Errors
