@@ -94,10 +94,12 @@ impl<'a> CheckedSetpoints<'a> {
 #[inline(always)]
 fn wrapped(theta: f32) -> f32 {
     use core::f32::consts::PI;
-    let magnitude = theta.abs();
-    if magnitude < PI {
+    // |theta| on its bits: for a clear sign bit they order as the values
+    // do (NaN above pi).
+    let magnitude = theta.to_bits() & 0x7fff_ffff;
+    if magnitude < PI.to_bits() {
         theta
-    } else if magnitude == PI {
+    } else if magnitude == PI.to_bits() {
         // wrap_angle(-pi) is pi (-pi + 2 pi rounds to pi).
         PI
     } else {
