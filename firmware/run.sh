@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 # Instructions for one three-finger servo tick with new set points, the
-# largest over the golden cases (README.md): 1,870 measured; a change
+# largest over the golden cases (README.md): 1,867 measured; a change
 # elsewhere in the binary moves it by up to about 40 through LTO's
 # layout, hence the margin. The checked ForceServo::tick takes about
 # 9,900, so a slide back to it fails here.
