@@ -20,7 +20,9 @@ const TAU_LO: f32 = -1.748_455_5e-7;
 /// has v (turning both back to the world gives the same `k_v v`), and
 /// turns the rest. `None` where the checked call must
 /// decide: the fingertip within [`MIN_RADIUS_M`] of the origin, or r on the
-/// polar axis (`sin phi <= POLE_SIN_PHI`). A result may overflow to
+/// polar axis (`sin phi <= POLE_SIN_PHI`), or within [`MIN_RADIUS_M`] of
+/// either (one comparison tests both: `r_xy > POLE_SIN_PHI |r| +
+/// MIN_RADIUS_M`). A result may overflow to
 /// infinity or NaN for huge finite inputs: the caller checks it.
 ///
 /// The same equations as the checked call, arranged to cost less:
@@ -46,18 +48,26 @@ pub fn spherical_force_unchecked(
     let r_xy_sq = rx * rx + ry * ry;
     let norm = twirl_fpu::sqrt(r_xy_sq + rz * rz);
     let r_xy = twirl_fpu::sqrt(r_xy_sq);
-    // Also false for NaN: the checked call names what is wrong.
-    if !(norm >= MIN_RADIUS_M && r_xy > POLE_SIN_PHI * norm) {
+    // One comparison for both: r_xy > POLE_SIN_PHI |r| + MIN_RADIUS_M puts
+    // r off the polar axis and, as |r| >= r_xy, off the origin (the
+    // rounded sum is no smaller than either term). Also false for NaN: the
+    // checked call names what is wrong, and decides the few cases within
+    // MIN_RADIUS_M of the threshold.
+    let clear = r_xy > POLE_SIN_PHI * norm + MIN_RADIUS_M;
+    if !clear {
         return None;
     }
     let theta = atan2_finite(ry, rx);
     // r_xy >= +0 (a square root of a sum of squares).
     let phi = atan2_upper(r_xy, rz);
     let mut d_theta = theta - theta_o;
-    if d_theta > core::f32::consts::PI {
-        d_theta = (d_theta - TAU_HI) - TAU_LO;
-    } else if d_theta <= -core::f32::consts::PI {
-        d_theta = (d_theta + TAU_HI) + TAU_LO;
+    // One comparison on the common path: |d| < pi needs no wrap.
+    if d_theta.abs() >= core::f32::consts::PI {
+        if d_theta > core::f32::consts::PI {
+            d_theta = (d_theta - TAU_HI) - TAU_LO;
+        } else if d_theta <= -core::f32::consts::PI {
+            d_theta = (d_theta + TAU_HI) + TAU_LO;
+        }
     }
     let d_phi = phi - setpoint.phi_o;
     // Eqs 15 and 16.
@@ -66,14 +76,16 @@ pub fn spherical_force_unchecked(
     let f_theta = setpoint.bias.y + k.y * (r_xy * d_theta);
     let f_phi = setpoint.bias.z + k.z * (norm * d_phi);
     // Eqs 18 and 19.
+    // e_theta = (-r_y, r_x, 0) / r_xy and e_phi's horizontal part
+    // (r_x, r_y) cos phi / r_xy share the divisor: F_theta and F_phi cos phi
+    // are divided by r_xy once, then scale the components.
     let (inv_norm, inv_xy) = (1.0 / norm, 1.0 / r_xy);
-    let (cos_theta, sin_theta) = (rx * inv_xy, ry * inv_xy);
-    let (sin_phi, cos_phi) = (r_xy * inv_norm, rz * inv_norm);
     let along_r = f_r * inv_norm;
-    let phi_xy = f_phi * cos_phi;
+    let across = f_theta * inv_xy;
+    let horizontal = along_r + f_phi * (rz * inv_norm) * inv_xy;
     Some(Vector3::new(
-        rx * along_r - sin_theta * f_theta + cos_theta * phi_xy,
-        ry * along_r + cos_theta * f_theta + sin_theta * phi_xy,
-        rz * along_r - sin_phi * f_phi,
+        rx * horizontal - ry * across,
+        ry * horizontal + rx * across,
+        rz * along_r - (r_xy * inv_norm) * f_phi,
     ))
 }

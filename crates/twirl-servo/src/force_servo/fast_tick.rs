@@ -2,7 +2,7 @@
 //! beforehand, one cheap pass over the sensors.
 
 use nalgebra::Vector3;
-use twirl_core::finger::{ChainPosture, rotate, rotate_back};
+use twirl_core::finger::{ChainPosture, FingerChain, rotate, rotate_back};
 use twirl_core::spherical::spherical_force_unchecked;
 use twirl_core::trig::REDUCTION_LIMIT;
 
@@ -20,8 +20,9 @@ impl ForceServo {
     /// The set points were checked when they entered
     /// ([`CheckedSetpoints::new`]). The sensor values are checked here in
     /// one pass: every joint velocity finite and every joint angle within
-    /// [`REDUCTION_LIMIT`] (a sum, so any NaN or infinity fails it), and the
-    /// result once more before it is written. The equations are those of
+    /// [`REDUCTION_LIMIT`] (one sum of the angles' squares and the rates
+    /// times zero, so any NaN or infinity fails it), and the result once
+    /// more before it is written. The equations are those of
     /// [`Self::tick`] in closed form: each finger's
     /// [`FingerChain`](twirl_core::finger::FingerChain), eqs 14-19 by
     /// [`spherical_force_unchecked`], the force limit, eq 20 (and the
@@ -77,17 +78,19 @@ impl ForceServo {
     ) -> Option<[[f32; 3]; 3]> {
         let chains = self.chains.as_ref()?;
         let (q, q_dot) = (&input.joint_angles, &input.joint_velocities);
-        let mut angles = 0.0;
-        let mut rates = 0.0;
+        // One multiply-add a value: the squares of the angles, and the
+        // rates times zero (zero when finite, NaN otherwise).
+        let mut sum = 0.0;
         for (qf, rf) in q.iter().zip(q_dot) {
             for (a, r) in qf.iter().zip(rf) {
-                angles += a.abs();
-                rates += r;
+                sum += a * a;
+                sum += r * 0.0;
             }
         }
-        // False for any NaN, an infinite angle or rate, or an angle sum
-        // beyond the bounded sine's range.
-        let in_range = angles + rates * 0.0 <= REDUCTION_LIMIT;
+        // False for any NaN, an infinite angle or rate, or an angle beyond
+        // the bounded sine's range (a sum of squares at most the limit's
+        // square bounds every angle by the limit).
+        let in_range = sum <= REDUCTION_LIMIT * REDUCTION_LIMIT;
         if !in_range {
             return None;
         }
@@ -97,16 +100,10 @@ impl ForceServo {
             chains[2].posture(&q[2]),
         ];
         let tips = [postures[0].tip, postures[1].tip, postures[2].tip];
-        // In each finger's base frame: eq 19's damping and eq 20 are
-        // formed there, and only a fingertip origin's velocity turns.
-        let velocities = [
-            chains[0].tip_velocity_in_base(&postures[0], &q_dot[0]),
-            chains[1].tip_velocity_in_base(&postures[1], &q_dot[1]),
-            chains[2].tip_velocity_in_base(&postures[2], &q_dot[2]),
-        ];
         let fingertips = Fingertips {
             tips: &tips,
-            velocities: &velocities,
+            postures: &postures,
+            rates: q_dot,
         };
         let t0 = self.finger_torques(0, &postures[0], &fingertips, input, setpoints)?;
         let t1 = self.finger_torques(1, &postures[1], &fingertips, input, setpoints)?;
@@ -125,11 +122,16 @@ impl ForceServo {
         input: &HandInput,
         setpoints: &CheckedSetpoints<'_>,
     ) -> Option<Vector3<f32>> {
-        let chain = self.chains.as_ref()?.get(f)?;
+        let chains = self.chains.as_ref()?;
+        let chain = chains.get(f)?;
         let s = setpoints.setpoints().get(f)?;
         let origin = match s.origin {
             Origin::World(p) => p,
-            Origin::Fingertip(j) => *fingertips.tips.get(j)?,
+            // By constant index, so that the tips need not sit in memory.
+            Origin::Fingertip(0) => fingertips.tips[0],
+            Origin::Fingertip(1) => fingertips.tips[1],
+            Origin::Fingertip(2) => fingertips.tips[2],
+            Origin::Fingertip(_) => return None,
             Origin::ObjectCentre => {
                 let object = input.object.as_ref()?;
                 let (c, v) = (&object.pose.translation.vector, &object.velocity);
@@ -139,14 +141,19 @@ impl ForceServo {
                 *c
             }
         };
-        let mut velocity = *fingertips.velocities.get(f)?;
+        // In the finger's base frame: eq 19's damping and eq 20 are formed
+        // there, and only a fingertip origin's velocity turns.
+        let mut velocity = chain.tip_velocity_in_base(posture, fingertips.rates.get(f)?);
         if s.damping_reference == DampingReference::Origin {
             let origin_velocity = match s.origin {
                 Origin::World(_) => None,
-                Origin::Fingertip(j) => {
-                    let other = self.chains.as_ref()?.get(j)?;
-                    Some(other.in_world(fingertips.velocities.get(j)?))
-                }
+                // Formed here, by constant index, as the tips are picked.
+                Origin::Fingertip(j) => match j {
+                    0 => fingertips.velocity_in_world(chains, 0),
+                    1 => fingertips.velocity_in_world(chains, 1),
+                    2 => fingertips.velocity_in_world(chains, 2),
+                    _ => return None,
+                },
                 Origin::ObjectCentre => Some(input.object.as_ref()?.velocity),
             };
             if let Some(v) = origin_velocity {
@@ -187,9 +194,21 @@ impl ForceServo {
     }
 }
 
-/// Every fingertip (world) and its velocity (in its finger's base frame):
-/// where a finger's origin may sit.
+/// Every fingertip (world), posture and joint rates: where a finger's
+/// origin may sit and how fast it moves.
 struct Fingertips<'a> {
     tips: &'a [Vector3<f32>; 3],
-    velocities: &'a [Vector3<f32>; 3],
+    postures: &'a [ChainPosture; 3],
+    rates: &'a [[f32; 3]; 3],
+}
+
+impl Fingertips<'_> {
+    /// Finger `j`'s fingertip velocity in the world (m/s): called with a
+    /// constant `j`, so that the postures need not sit in memory for an
+    /// index chosen at run time.
+    #[inline(always)]
+    fn velocity_in_world(&self, chains: &[FingerChain; 3], j: usize) -> Option<Vector3<f32>> {
+        let (chain, posture) = (chains.get(j)?, self.postures.get(j)?);
+        Some(chain.tip_velocity(posture, self.rates.get(j)?))
+    }
 }
