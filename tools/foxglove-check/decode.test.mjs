@@ -15,6 +15,8 @@ const ALWAYS = [
   ["/contacts", "twirl.Contacts"],
   ["/gait", "twirl.Gait"],
   ["/servo", "twirl.ServoTiming"],
+  // Every log here runs the default paper gait, whose controller keeps a pose estimate.
+  ["/bar/estimate", "foxglove.PoseInFrame"],
 ];
 
 for (const file of logPaths()) {

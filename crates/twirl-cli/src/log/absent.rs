@@ -32,7 +32,7 @@ mod tests {
     use prost_types::{DescriptorProto, FileDescriptorSet, field_descriptor_proto::Type};
 
     use super::*;
-    use crate::log::writer::{CHANNELS, TENDONS_CHANNEL};
+    use crate::log::writer::{CHANNELS, OPTIONAL_CHANNELS};
 
     #[test]
     fn a_value_leaves_the_reason_empty_and_none_gives_the_reason() {
@@ -64,7 +64,7 @@ mod tests {
 
     #[test]
     fn every_optional_field_has_a_reason_beside_it() {
-        for spec in CHANNELS.iter().chain([&TENDONS_CHANNEL]) {
+        for spec in CHANNELS.iter().chain(&OPTIONAL_CHANNELS) {
             let schema = (spec.schema)();
             if !schema.name.starts_with("twirl.") {
                 continue;

@@ -17,6 +17,17 @@ pub struct LogFrame {
     pub gait: GaitFrame,
     /// How the servo loop kept time.
     pub servo: ServoFrame,
+    /// The controller's estimate of the bar's pose, when it keeps one.
+    pub estimate: Option<PoseFrame>,
+}
+
+/// A pose in the world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseFrame {
+    /// Position, m.
+    pub position_m: [f64; 3],
+    /// Orientation as a unit quaternion `[x, y, z, w]`.
+    pub orientation_xyzw: [f64; 4],
 }
 
 /// The bar: a prism whose cross-section is a polygon in its local x-y plane.

@@ -263,8 +263,8 @@ impl fmt::Display for LogInfo {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::log::CHANNELS;
     use crate::log::tests::write_synthetic;
+    use crate::log::{CHANNELS, ChannelSpec, ESTIMATE_CHANNEL};
     use proptest::prelude::*;
 
     #[test]
@@ -274,14 +274,16 @@ mod tests {
         write_synthetic(&path, 2.0, 20);
         let info = read_info(&path).unwrap();
         let topics: Vec<&str> = info.channels.iter().map(|c| c.topic.as_str()).collect();
-        let expected: Vec<&str> = CHANNELS.iter().map(|c| c.topic).collect();
+        // Every channel, then the synthetic run's pose estimate.
+        let specs: Vec<&ChannelSpec> = CHANNELS.iter().chain([&ESTIMATE_CHANNEL]).collect();
+        let expected: Vec<&str> = specs.iter().map(|c| c.topic).collect();
         assert_eq!(topics, expected);
-        for (channel, spec) in info.channels.iter().zip(&CHANNELS) {
+        for (channel, spec) in info.channels.iter().zip(&specs) {
             assert_eq!(channel.schema_name, Some(spec.schema_name()));
             assert_eq!(channel.message_encoding, "protobuf");
             assert_eq!(channel.messages, 20);
         }
-        assert_eq!(info.messages, 20 * CHANNELS.len() as u64);
+        assert_eq!(info.messages, 20 * specs.len() as u64);
         assert_eq!(info.time_range_ns, Some((0, 3_000_000_000)));
         assert_eq!(
             info.twirl_version.as_deref(),
@@ -295,7 +297,7 @@ mod tests {
 
         let text = info.to_string();
         assert!(
-            text.contains("3.000 s simulated, 160 messages on 8 channels"),
+            text.contains("3.000 s simulated, 180 messages on 9 channels"),
             "{text}"
         );
         assert!(text.contains("foxglove.SceneUpdate"), "{text}");

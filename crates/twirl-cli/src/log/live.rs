@@ -13,7 +13,7 @@ use std::sync::Arc;
 use foxglove::websocket::Capability;
 use foxglove::{Context, PartialMetadata, RawChannel, WebSocketServer, WebSocketServerHandle};
 
-use super::writer::{CHANNELS, ChannelSpec, EncodedFrame, TENDONS_CHANNEL};
+use super::writer::{CHANNELS, ChannelSpec, EncodedFrame, OPTIONAL_CHANNELS};
 
 /// The address `twirl sim --live` serves on when none is given.
 pub const DEFAULT_LIVE_ADDR: &str = "127.0.0.1:8765";
@@ -39,7 +39,8 @@ pub struct LiveView {
     server: Option<WebSocketServerHandle>,
     addr: SocketAddr,
     channels: Vec<Arc<RawChannel>>,
-    tendons: Option<Arc<RawChannel>>,
+    /// The channels of [`OPTIONAL_CHANNELS`], each made with the first frame that has it.
+    optional: [Option<Arc<RawChannel>>; OPTIONAL_CHANNELS.len()],
 }
 
 impl fmt::Debug for LiveView {
@@ -73,7 +74,7 @@ impl LiveView {
             server: Some(server),
             addr: bound,
             channels,
-            tendons: None,
+            optional: [None, None],
         })
     }
 
@@ -91,12 +92,13 @@ impl LiveView {
         for (channel, data) in self.channels.iter().zip(&frame.messages) {
             channel.log_with_meta(data, at);
         }
-        if let Some(data) = &frame.tendons {
-            if self.tendons.is_none() {
+        for (k, data) in frame.optional.iter().enumerate() {
+            let Some(data) = data else { continue };
+            if self.optional[k].is_none() {
                 // A topic registered once on a context of its own cannot clash.
-                self.tendons = channel(&self.context, &TENDONS_CHANNEL).ok();
+                self.optional[k] = channel(&self.context, &OPTIONAL_CHANNELS[k]).ok();
             }
-            if let Some(channel) = &self.tendons {
+            if let Some(channel) = &self.optional[k] {
                 channel.log_with_meta(data, at);
             }
         }

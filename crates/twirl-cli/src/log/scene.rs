@@ -116,6 +116,20 @@ pub fn bar_pose_message(frame: &LogFrame) -> PoseInFrame {
     }
 }
 
+/// `/bar/estimate`: the controller's estimate of the bar's pose in the world, from its
+/// joint sensors alone, when it keeps one.
+pub fn bar_estimate_message(frame: &LogFrame) -> Option<PoseInFrame> {
+    let estimate = frame.estimate.as_ref()?;
+    Some(PoseInFrame {
+        timestamp: Some(timestamp(frame.time_ns)),
+        frame_id: WORLD.to_owned(),
+        pose: Some(pose(
+            vector(estimate.position_m),
+            orientation(estimate.orientation_xyzw),
+        )),
+    })
+}
+
 /// `/tf`: world to bar, and world to each fingertip (`finger N tip`, world-aligned).
 pub fn transforms_message(frame: &LogFrame) -> FrameTransforms {
     let timestamp = Some(timestamp(frame.time_ns));

@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 
 use super::frame::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, ServoFrame,
+    LinkSegment, LogFrame, PoseFrame, ServoFrame,
 };
 
 /// Half the bar's width across flats, m.
@@ -70,6 +70,14 @@ pub fn rotating_bar(rotation_rad: f64, frames: usize, duration_ns: u64) -> Vec<L
                     jitter_s: 1e-6 * (i % 3) as f64,
                     overruns: (i / 50) as u64,
                 },
+                // An estimate a degree behind and half a millimetre off.
+                estimate: Some(PoseFrame {
+                    position_m: [5e-4, 0.0, 0.0],
+                    orientation_xyzw: {
+                        let behind = angle - 1f64.to_radians();
+                        [0.0, 0.0, (behind / 2.0).sin(), (behind / 2.0).cos()]
+                    },
+                }),
             }
         })
         .collect()

@@ -178,6 +178,7 @@ fn a_synthetic_run_reads_back_with_foxglove_schema_names_and_all_channels() {
         ("/scene", "foxglove.SceneUpdate"),
         ("/tf", "foxglove.FrameTransforms"),
         ("/bar/pose", "foxglove.PoseInFrame"),
+        ("/bar/estimate", "foxglove.PoseInFrame"),
         ("/fingers/joints", "twirl.FingerJoints"),
         ("/fingers/force", "twirl.CommandedForce"),
         ("/contacts", "twirl.Contacts"),
@@ -420,6 +421,10 @@ fn arbitrary_frame() -> impl Strategy<Value = LogFrame> {
         .prop_map(|(q, section, point, force, angle, slipping)| {
             let mut frame = rotating_bar(0.5, 1, 0).remove(0);
             frame.bar.orientation_xyzw = q;
+            frame.estimate = Some(PoseFrame {
+                position_m: point,
+                orientation_xyzw: q,
+            });
             frame.bar.cross_section_m = section;
             frame.bar.length_m = angle;
             let finger = &mut frame.fingers[1];
@@ -452,7 +457,8 @@ proptest! {
         log.write_frame(&frame).unwrap();
         log.finish(&json!({})).unwrap();
         let read = read_back(&path);
-        prop_assert_eq!(read.messages.len(), CHANNELS.len());
+        // Every channel, and the synthetic frame's pose estimate.
+        prop_assert_eq!(read.messages.len(), CHANNELS.len() + 1);
         let scene = SceneUpdate::decode(read.raw_on("/scene").next().unwrap()).unwrap();
         // The 3D scene is drawn from sanitised geometry: no NaN reaches Foxglove's renderer.
         prop_assert!(all_finite(&scene), "{:?}", scene);

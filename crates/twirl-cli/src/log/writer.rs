@@ -25,7 +25,7 @@ use serde::Serialize;
 
 use super::frame::LogFrame;
 use super::plots::{self, CommandedForce, Contacts, FingerJoints, Gait, ServoTiming, Tendons};
-use super::scene::{bar_pose_message, scene_message, transforms_message};
+use super::scene::{bar_estimate_message, bar_pose_message, scene_message, transforms_message};
 use super::schema::{foxglove_schema, twirl_schema};
 use crate::output::{OutputError, OutputFile};
 
@@ -98,16 +98,27 @@ pub const TENDONS_CHANNEL: ChannelSpec = ChannelSpec {
     schema: twirl_schema::<Tendons>,
 };
 
+/// The channel added with the first frame that has the controller's pose estimate.
+pub const ESTIMATE_CHANNEL: ChannelSpec = ChannelSpec {
+    topic: "/bar/estimate",
+    schema: foxglove_schema::<PoseInFrame>,
+};
+
+/// The channels a run has only when its frames carry them, each registered with the
+/// first frame that does (a run without tendons has no `/tendons`, rather than empty
+/// messages).
+pub const OPTIONAL_CHANNELS: [ChannelSpec; 2] = [TENDONS_CHANNEL, ESTIMATE_CHANNEL];
+
 /// One frame's messages, encoded: one a channel of [`CHANNELS`] in that order, then
-/// `/tendons` if the frame has tensions.
+/// those of [`OPTIONAL_CHANNELS`] the frame has.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EncodedFrame {
     /// The frame's simulated time, ns.
     pub time_ns: u64,
     /// The messages of [`CHANNELS`], in order.
     pub messages: [Vec<u8>; CHANNELS.len()],
-    /// The `/tendons` message, if any.
-    pub tendons: Option<Vec<u8>>,
+    /// The messages of [`OPTIONAL_CHANNELS`], in order, where the frame has them.
+    pub optional: [Option<Vec<u8>>; OPTIONAL_CHANNELS.len()],
 }
 
 impl EncodedFrame {
@@ -125,18 +136,28 @@ impl EncodedFrame {
                 encode(&plots::gait_message(frame))?,
                 encode(&plots::servo_message(frame))?,
             ],
-            tendons: plots::tendons_message(frame)
-                .map(|m| encode(&m))
-                .transpose()?,
+            optional: [
+                plots::tendons_message(frame)
+                    .map(|m| encode(&m))
+                    .transpose()?,
+                bar_estimate_message(frame)
+                    .map(|m| encode(&m))
+                    .transpose()?,
+            ],
         })
     }
 
-    /// Each message with its channel, `/tendons` last.
+    /// Each message with its channel, the optional ones last.
     pub fn iter(&self) -> impl Iterator<Item = (&ChannelSpec, &[u8])> {
         CHANNELS
             .iter()
             .zip(self.messages.iter().map(Vec::as_slice))
-            .chain(self.tendons.as_deref().map(|m| (&TENDONS_CHANNEL, m)))
+            .chain(
+                OPTIONAL_CHANNELS
+                    .iter()
+                    .zip(&self.optional)
+                    .filter_map(|(spec, m)| m.as_deref().map(|m| (spec, m))),
+            )
     }
 }
 
@@ -243,7 +264,7 @@ pub struct LogWriter {
     mcap: mcap::Writer<BufWriter<OutputFile>>,
     path: PathBuf,
     channels: [u16; CHANNELS.len()],
-    tendons: Option<u16>,
+    optional: [Option<u16>; OPTIONAL_CHANNELS.len()],
     first_ns: Option<u64>,
     last_ns: Option<u64>,
     frames: u64,
@@ -296,7 +317,7 @@ impl LogWriter {
             mcap,
             path: path.to_path_buf(),
             channels,
-            tendons: None,
+            optional: [None; OPTIONAL_CHANNELS.len()],
             first_ns: None,
             last_ns: None,
             frames: 0,
@@ -335,16 +356,17 @@ impl LogWriter {
         for (&id, data) in channels.iter().zip(&frame.messages) {
             self.message(id, t, data)?;
         }
-        if let Some(tendons) = &frame.tendons {
-            let id = match self.tendons {
+        for (k, data) in frame.optional.iter().enumerate() {
+            let Some(data) = data else { continue };
+            let id = match self.optional[k] {
                 Some(id) => id,
                 None => {
-                    let id = add_channel(&mut self.mcap, &TENDONS_CHANNEL)
+                    let id = add_channel(&mut self.mcap, &OPTIONAL_CHANNELS[k])
                         .map_err(|source| self.mcap_error(source))?;
-                    *self.tendons.insert(id)
+                    *self.optional[k].insert(id)
                 }
             };
-            self.message(id, t, tendons)?;
+            self.message(id, t, data)?;
         }
         self.first_ns.get_or_insert(t);
         self.last_ns = Some(t);

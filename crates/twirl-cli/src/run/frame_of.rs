@@ -14,7 +14,7 @@ use twirl_sim::{FingerContact, Mode, Scene, Simulation, TwirlController};
 use super::timed::{ServoTiming, Timed};
 use crate::log::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, ServoFrame,
+    LinkSegment, LogFrame, PoseFrame, ServoFrame,
 };
 
 /// Slip speed above which a contact is flagged as slipping, m/s: well above the creep of a
@@ -173,5 +173,21 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
             jitter_s,
             overruns,
         },
+        estimate: estimate_frame(sim),
     }
+}
+
+/// The controller's pose estimate in the world: its plane pose placed at the bar's
+/// height along the axis (which the estimate does not track).
+fn estimate_frame(sim: &TwirlSimulation) -> Option<PoseFrame> {
+    use twirl_sim::HandController;
+    let estimate = sim.controller().inner().progress().object_estimate?;
+    let axial = sim.scene().bar_pose().position.z;
+    let pose = twirl_sim::object_pose::twirl_plane().isometry(&estimate.pose, axial);
+    let t = pose.translation.vector;
+    let q = pose.rotation.coords;
+    Some(PoseFrame {
+        position_m: [t.x, t.y, t.z].map(f64::from),
+        orientation_xyzw: [q.x, q.y, q.z, q.w].map(f64::from),
+    })
 }
