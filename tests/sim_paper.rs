@@ -19,12 +19,24 @@ fn paper_scene(mode: Mode) -> SimConfig {
 }
 
 fn twirl(config: &SimConfig, seconds: f64, regrasps: usize) -> Summary {
+    twirl_within(config, seconds, regrasps, 0.0)
+}
+
+/// [`twirl`] with fingers pressing on each other above `finger_collision_n`
+/// ending the run (the command line's 0.05 N; 0 leaves it off).
+fn twirl_within(
+    config: &SimConfig,
+    seconds: f64,
+    regrasps: usize,
+    finger_collision_n: f32,
+) -> Summary {
     let scene = Scene::new(config).unwrap();
     let controller =
         TwirlController::for_gait(&scene, config, &GaitSettings::default(), 1e-3).unwrap();
     let limits = FailureLimits {
         jam_time_s: 3.0,
         wrong_face_deg: WRONG_FACE_DEG,
+        finger_collision_n,
         ..FailureLimits::default()
     };
     let mut sim = Simulation::new(config, controller, limits).unwrap();
@@ -40,7 +52,9 @@ fn pusher_of(index: u32) -> usize {
 /// What every completed paper regrasp shows: about 60 degrees, most of it
 /// from the roll; a slip phase with section 2's labels, the pusher being
 /// the finger brought around; the Figure 2-3 turn small and forward.
-fn assert_paper_regrasp(r: &RegraspRecord) {
+/// `other_limit_deg` bounds the rest (lift, landing): in 3D the landing
+/// finger presses a free bar, which turns up to about 7 degrees then.
+fn assert_paper_regrasp(r: &RegraspRecord, other_limit_deg: f64) {
     assert!((45.0..75.0).contains(&r.rotation_deg), "{r:?}");
     assert!((40.0..66.0).contains(&r.roll_rotation_deg), "{r:?}");
     let labels = r.labels.expect("every paper regrasp has a slip phase");
@@ -50,7 +64,7 @@ fn assert_paper_regrasp(r: &RegraspRecord) {
     assert_eq!(labels.fixed, [1, 2, 0][(r.index as usize - 1) % 3], "{r:?}");
     assert!((-4.0..12.0).contains(&r.slip_phase_rotation_deg), "{r:?}");
     // The rest (lift, landing) is a few degrees either way.
-    assert!(r.other_rotation_deg.abs() < 6.0, "{r:?}");
+    assert!(r.other_rotation_deg.abs() < other_limit_deg, "{r:?}");
 }
 
 #[test]
@@ -59,7 +73,7 @@ fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
     let s = twirl(&config, 12.0, 6);
     assert!(s.regrasps.len() >= 4, "{:?}", s.failure);
     for r in &s.regrasps {
-        assert_paper_regrasp(r);
+        assert_paper_regrasp(r, 6.0);
     }
     let roll: f64 = s.regrasps.iter().map(|r| r.roll_rotation_deg).sum();
     let slip: f64 = s.regrasps.iter().map(|r| r.slip_phase_rotation_deg).sum();
@@ -78,6 +92,29 @@ fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
     assert!(2 * pusher_slid >= s.regrasps.len(), "{:?}", s.regrasps);
     // The bar turns in place: the pivot carries it round the centre estimate.
     assert!(s.max_excursion_m < 0.015, "{}", s.max_excursion_m);
+}
+
+#[test]
+fn planar_defaults_twirl_two_revolutions_without_a_failure() {
+    // The command line's run: 12 regrasps, fingers never pressing on each
+    // other, each regrasp 60 +- 10 degrees with at least 90 % of it from
+    // the roll and the slip.
+    let config = paper_scene(Mode::Planar);
+    let s = twirl_within(&config, 24.0, 12, 0.05);
+    assert_eq!(s.regrasps.len(), 12, "{:?}", s.failure);
+    assert!(s.failure.is_none(), "{:?}", s.failure);
+    for r in &s.regrasps {
+        assert!((50.0..70.0).contains(&r.rotation_deg), "{r:?}");
+        let moved = r.roll_rotation_deg + r.slip_phase_rotation_deg;
+        assert!(moved >= 0.9 * r.rotation_deg, "{r:?}");
+    }
+    // The pusher slides in most slips (README: 11 of 12 at the defaults).
+    let pusher_slid = s
+        .regrasps
+        .iter()
+        .filter(|r| r.slipped_finger == Some(pusher_of(r.index)))
+        .count();
+    assert!(pusher_slid >= 9, "{:?}", s.regrasps);
 }
 
 #[test]
@@ -110,6 +147,6 @@ fn three_d_the_paper_gait_twirls_with_the_bar_free() {
     let s = twirl(&config, 8.0, 4);
     assert!(s.regrasps.len() >= 3, "{:?}", s.failure);
     for r in &s.regrasps {
-        assert_paper_regrasp(r);
+        assert_paper_regrasp(r, 8.0);
     }
 }
