@@ -177,8 +177,16 @@ pub struct HandConfig {
     /// the servo's own damping.
     pub joint_damping_nms: f32,
     /// Reflected motor inertia added to every joint, kg m^2 (MuJoCo's
-    /// armature). It bounds how fast explicit servo damping may act on the
-    /// light distal link.
+    /// armature). 1e-5: the tendon motors' rotors (`hand.tendons.rotor_inertia_kgm2`,
+    /// 2e-6 each) seen at the joints through stiff tendons,
+    /// `sum_i J (A_ji / r_c)^2` ([`crate::TendonConfig::reflected_joint_inertia_kgm2`]),
+    /// are 6.8e-6, 8.2e-6 and 2.8e-6 at joints 1, 2, 3; the largest rounded
+    /// up, for the pulleys and the joint's own shaft (tests/tendon_stability.rs
+    /// checks the relation). With the tendon model on, the rotors are also
+    /// modelled behind the tendons' compliance, so the armature then counts
+    /// them twice, a difference of at most 1e-5 kg m^2 kept for one value in
+    /// both cases. It also bounds how fast explicit servo damping may act on
+    /// the light distal link.
     pub joint_armature_kgm2: f32,
     /// The tendon model (tension servo, tendons, motors with stiction)
     /// between the controller and the joints; `None` (the default): the

@@ -26,7 +26,7 @@ pub struct TendonConfig {
     /// Greatest tension, N: beyond it a torque request is refused.
     pub max_tension_n: f32,
     /// Period of the tension servo, s. 1 ms: at the paper's 10 ms the
-    /// discrete loop below is stable only for kp < 4 (see
+    /// discrete loop below is stable only for kp < 1.9 (see
     /// [`crate::tendon_motor`]), and the paper blamed its speed limit on
     /// "instability at the tendon servo level".
     pub servo_period_s: f32,
@@ -52,6 +52,16 @@ pub struct TendonConfig {
     pub stiction_nm: f32,
     /// Sliding (Coulomb) friction torque of each motor, N m (<= stiction).
     pub coulomb_friction_nm: f32,
+    /// Inertia of each motor's rotor at the capstan's shaft, kg m^2 (0: a
+    /// massless rotor). An assumption, as the paper gives no motor: a small
+    /// DC motor driving its capstan directly, its rotor taken as a solid
+    /// cylinder 16 mm across and 30 mm long of iron and copper (about 8000
+    /// kg/m^3): 48 g, `m r^2 / 2 = 1.5e-6`, rounded up to 2e-6 for the
+    /// shaft and capstan. Through the 6 mm capstan the tendon carries it
+    /// as a mass `J / r_c^2` of 56 g ([`MotorTendonParams::reflected_mass_kg`]);
+    /// a gearhead of ratio N between rotor and capstan would multiply it
+    /// by N^2.
+    pub rotor_inertia_kgm2: f32,
 }
 
 impl Default for TendonConfig {
@@ -71,6 +81,7 @@ impl Default for TendonConfig {
             motor_damping_nms: 1.8e-3,
             stiction_nm: 3e-3,
             coulomb_friction_nm: 2e-3,
+            rotor_inertia_kgm2: 2e-6,
         }
     }
 }
@@ -120,6 +131,7 @@ impl TendonConfig {
         positive("hand.tendons.motor_damping_nms", self.motor_damping_nms)?;
         non_negative("hand.tendons.stiction_nm", self.stiction_nm)?;
         non_negative("hand.tendons.coulomb_friction_nm", self.coulomb_friction_nm)?;
+        non_negative("hand.tendons.rotor_inertia_kgm2", self.rotor_inertia_kgm2)?;
         if self.coulomb_friction_nm > self.stiction_nm {
             return Err(ConfigError::new(
                 "hand.tendons.coulomb_friction_nm",
@@ -177,7 +189,30 @@ impl TendonConfig {
             motor_damping_nms: self.motor_damping_nms,
             stiction_nm: self.stiction_nm,
             coulomb_friction_nm: self.coulomb_friction_nm,
+            rotor_inertia_kgm2: self.rotor_inertia_kgm2,
         }
+    }
+
+    /// The motors' rotor inertia reflected to each joint through stiff
+    /// tendons, kg m^2: joint j turning at qdot turns motor i at
+    /// `A_ji qdot / r_c`, so the rotors add `sum_i J (A_ji / r_c)^2`. It
+    /// is what `hand.joint_armature_kgm2` stands for when the tendon model
+    /// is off (see [`crate::HandConfig::joint_armature_kgm2`]).
+    pub fn reflected_joint_inertia_kgm2(&self) -> Result<[f32; 3], ConfigError> {
+        let routing = self.finger_tendons()?.routing;
+        let a = routing.matrix();
+        let rc = self.capstan_radius_m;
+        Ok(core::array::from_fn(|j| {
+            (0..4)
+                .map(|i| self.rotor_inertia_kgm2 * (a[(j, i)] / rc).powi(2))
+                .sum()
+        }))
+    }
+
+    /// The tension servo's stability limit on `kp` at this period and these
+    /// motors ([`MotorTendonParams::stability_limit_kp`]).
+    pub fn stability_limit_kp(&self) -> Option<f32> {
+        self.motor().stability_limit_kp(self.servo_period_s)
     }
 }
 

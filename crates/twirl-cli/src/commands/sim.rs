@@ -24,7 +24,7 @@ use twirl_cli::output::OutputFile;
 use twirl_cli::run::config::RunConfig;
 use twirl_cli::run::recorder::{FrameSink, Recorder, drive};
 use twirl_cli::run::summary::RunSummary;
-use twirl_cli::run::{Run, RunError, paper_rates_hz};
+use twirl_cli::run::{Run, RunError, apply_paper_preset};
 use twirl_sim::{BarShape, HandLayoutKind, Mode, PlanarEngine, SimConfig, TendonConfig};
 
 use crate::error::CliError;
@@ -137,7 +137,9 @@ impl ShapeArg {
 /// `--preset`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Preset {
-    /// The paper's hand: force servo at 33 Hz, tendon servo at 100 Hz.
+    /// The paper's rates: force servo at 33 Hz, tendon servo at 100 Hz (with --tendons; its
+    /// kp at half the stability limit there, no kd), and the duration and jam time scaled
+    /// to the paper's pace, about 8 s a regrasp
     Paper,
 }
 
@@ -194,7 +196,8 @@ pub struct SimArgs {
     /// [default: 1000]
     #[arg(long, value_name = "HZ")]
     pub tendon_rate: Option<f64>,
-    /// Servo rates of a known hand; --servo-rate and --tendon-rate override it
+    /// Servo rates of a known hand, and the tension servo's gains and the run's length to
+    /// suit them; --servo-rate, --tendon-rate and --duration override it
     #[arg(long, value_enum)]
     pub preset: Option<Preset>,
     /// Drive the joints through the tendon model: tension servo, tendons and motors with
@@ -326,11 +329,11 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
             .tendons
             .get_or_insert_with(TendonConfig::default);
     }
-    let mut tendon_hz = None;
     if let Some(Preset::Paper) = args.preset {
-        let (servo, tendon) = paper_rates_hz();
-        config.run.servo_rate_hz = servo;
-        tendon_hz = Some(tendon);
+        apply_paper_preset(&mut config).map_err(|e| CliError::BadInput(e.to_string()))?;
+        if let Some(d) = args.duration {
+            config.run.duration_s = d;
+        }
     }
     if let Some(hz) = args.servo_rate {
         config.run.servo_rate_hz = positive("--servo-rate", hz)?;
@@ -343,18 +346,14 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
         )?;
     }
     if let Some(hz) = args.tendon_rate {
-        tendon_hz = Some(positive("--tendon-rate", hz)?);
-    }
-    if let Some(hz) = tendon_hz {
+        let hz = positive("--tendon-rate", hz)?;
         match &mut config.sim.hand.tendons {
             Some(tendons) => tendons.servo_period_s = (1.0 / hz) as f32,
-            None if args.tendon_rate.is_some() => {
+            None => {
                 return Err(CliError::BadInput(format!(
                     "--tendon-rate = {hz}: the tendon model is off (add --tendons)"
                 )));
             }
-            // The preset's tendon rate applies only where there are tendons.
-            None => {}
         }
     }
     if let Some(hz) = args.log_rate {
@@ -690,8 +689,22 @@ mod tests {
         // No tendons, no tendon rate.
         assert_eq!(c.sim.hand.tendons, None);
         let c = config(&["--preset", "paper", "--tendons"]).unwrap();
-        let period = c.sim.hand.tendons.unwrap().servo_period_s;
-        assert!((period - 0.01).abs() < 1e-6, "{period}");
+        let tendons = c.sim.hand.tendons.clone().unwrap();
+        assert!((tendons.servo_period_s - 0.01).abs() < 1e-6, "{tendons:?}");
+        // The tension servo inside its stability limit, with the margin.
+        let limit = tendons.stability_limit_kp().unwrap();
+        assert!(
+            tendons.kp > 0.0 && tendons.kp * 1.5 < limit,
+            "{tendons:?} {limit}"
+        );
+        assert_eq!(tendons.kd_s, 0.0);
+        // The run allowed the paper's pace: about 8 s a regrasp, not 1.5.
+        let plain = config(&[]).unwrap();
+        let scale = 8.0 / 1.5;
+        assert!((c.run.duration_s - plain.run.duration_s * scale).abs() < 1e-9);
+        assert!((c.failure.jam_time_s - plain.failure.jam_time_s * scale).abs() < 1e-9);
+        let c = config(&["--preset", "paper", "--duration", "40"]).unwrap();
+        assert_eq!(c.run.duration_s, 40.0);
         let c = config(&["--preset", "paper", "--servo-rate", "250", "--tendons"]).unwrap();
         assert_eq!(c.run.servo_rate_hz, 250.0);
         let c = config(&["--preset", "paper", "--tendons", "--tendon-rate", "500"]).unwrap();

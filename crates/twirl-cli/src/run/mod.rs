@@ -46,6 +46,45 @@ pub fn paper_rates_hz() -> (f64, f64) {
     )
 }
 
+/// The paper's pace, s a regrasp: "about 8 s" on the Stanford/JPL hand.
+pub const PAPER_REGRASP_S: f64 = 8.0;
+
+/// The simulator's own pace with the default rates, s a regrasp (the README's "What moves
+/// the bar": about 1.5 s), against which [`RunSettings::duration_s`](config::RunSettings)
+/// and the jam time were chosen.
+pub const DEFAULT_REGRASP_S: f64 = 1.5;
+
+/// The tension servo's gain margin under `--preset paper`: its `kp` is the stability limit
+/// ([`twirl_sim::TendonConfig::stability_limit_kp`]) divided by this.
+pub const PAPER_TENDON_GAIN_MARGIN: f32 = 2.0;
+
+/// `--preset paper` applied to `config`: the paper's rates (force servo 33 Hz and, where
+/// the tendon model is on, tendon servo 100 Hz); the tension servo's `kp` at half its
+/// stability limit at that period with these motors, and no derivative term (the limit is
+/// derived without one; at 10 ms the default `kd_s` would weigh 1 % of `kp`); and the
+/// run's duration and jam time scaled from the simulator's pace to the paper's
+/// ([`PAPER_REGRASP_S`] / [`DEFAULT_REGRASP_S`]), since at the paper's rates the run is
+/// meant to be allowed the paper's time. Fields a file gave are overridden, like a flag's.
+pub fn apply_paper_preset(config: &mut RunConfig) -> Result<(), RunError> {
+    let (servo_hz, tendon_hz) = paper_rates_hz();
+    config.run.servo_rate_hz = servo_hz;
+    let scale = PAPER_REGRASP_S / DEFAULT_REGRASP_S;
+    config.run.duration_s *= scale;
+    config.failure.jam_time_s *= scale;
+    if let Some(tendons) = &mut config.sim.hand.tendons {
+        tendons.servo_period_s = (1.0 / tendon_hz) as f32;
+        let limit = tendons.stability_limit_kp().ok_or_else(|| {
+            RunError::Config(format!(
+                "sim.hand.tendons.servo_period_s = {}: no stability limit",
+                tendons.servo_period_s
+            ))
+        })?;
+        tendons.kp = limit / PAPER_TENDON_GAIN_MARGIN;
+        tendons.kd_s = 0.0;
+    }
+    Ok(())
+}
+
 /// Why a run could not start.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunError {
