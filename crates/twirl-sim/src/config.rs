@@ -192,6 +192,9 @@ pub struct HandConfig {
     /// between the controller and the joints; `None` (the default): the
     /// controller's torques reach the joints directly.
     pub tendons: Option<crate::tendon_config::TendonConfig>,
+    /// The joint sensors' bias and noise (`None`, the default: exact
+    /// sensors); see [`crate::sensors`].
+    pub joint_sensors: Option<crate::sensors::JointSensorConfig>,
 }
 
 impl Default for HandConfig {
@@ -213,6 +216,7 @@ impl Default for HandConfig {
             joint_damping_nms: 1e-3,
             joint_armature_kgm2: 1e-5,
             tendons: None,
+            joint_sensors: None,
         }
     }
 }
@@ -411,6 +415,9 @@ impl SimConfig {
         non_negative("hand.joint_armature_kgm2", h.joint_armature_kgm2)?;
         if let Some(tendons) = &h.tendons {
             tendons.validate()?;
+        }
+        if let Some(sensors) = &h.joint_sensors {
+            sensors.validate()?;
         }
         if let Some(contacts) = &h.contacts {
             for (i, c) in contacts.iter().enumerate() {

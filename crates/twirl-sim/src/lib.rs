@@ -40,7 +40,7 @@ pub use hold::{PinchGains, PinchHold};
 pub use line_contact::LineContactGains;
 pub use observe::{CapsulePose, FingerShape};
 pub use scene::{BarPose, FingertipShape, Scene};
-pub use sensors::JointSensors;
+pub use sensors::{JointSensorConfig, JointSensorModel, JointSensors};
 pub use simulation::{
     CommandedLoad, HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary,
 };

@@ -39,7 +39,7 @@ use crate::config::SimConfig;
 use crate::config_error::ConfigError;
 use crate::engine::Engine;
 use crate::hand_setup::{HandSetup, hand_setup};
-use crate::sensors::JointSensors;
+use crate::sensors::{JointSensorModel, JointSensors};
 
 /// Radius of links 1 and 2 as colliders, m.
 pub const LINK_RADIUS_M: f32 = 0.004;
@@ -101,6 +101,7 @@ pub struct Scene {
     torques: [[f32; 3]; 3],
     bar_moment: Vector3<f32>,
     steps: u64,
+    joint_sensors: Option<JointSensorModel>,
 }
 
 impl Scene {
@@ -126,6 +127,11 @@ impl Scene {
             torques: [[0.0; 3]; 3],
             bar_moment: Vector3::zeros(),
             steps: 0,
+            joint_sensors: config
+                .hand
+                .joint_sensors
+                .as_ref()
+                .map(|c| JointSensorModel::new(c, config.seed)),
         })
     }
 
@@ -192,14 +198,31 @@ impl Scene {
         self.engine.bar_pose()
     }
 
-    /// What the hand's joint sensors read.
+    /// What the hand's joint sensors read: the true joint state, with the
+    /// bias and noise of `hand.joint_sensors` when it is given (the same
+    /// reading throughout a physics step).
     pub fn joint_sensors(&self) -> JointSensors {
+        let truth = self.true_joint_state();
+        match &self.joint_sensors {
+            Some(model) => model.read(&truth, self.steps),
+            None => truth,
+        }
+    }
+
+    /// Ground truth: the joint angles and velocities as rapier has them
+    /// (never for the controller).
+    pub fn true_joint_state(&self) -> JointSensors {
         let (angles, velocities) = self.engine.joint_state();
         JointSensors {
             angles,
             velocities,
             tendon_tensions_n: None,
         }
+    }
+
+    /// The joint sensors' model, when `hand.joint_sensors` is given.
+    pub fn joint_sensor_model(&self) -> Option<&JointSensorModel> {
+        self.joint_sensors.as_ref()
     }
 
     /// World position of finger `f`'s nominal fingertip point (ground
