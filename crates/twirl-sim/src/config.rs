@@ -192,6 +192,12 @@ pub struct HandConfig {
     /// between the controller and the joints; `None` (the default): the
     /// controller's torques reach the joints directly.
     pub tendons: Option<crate::tendon_config::TendonConfig>,
+    /// The range of joints 1, 2, 3 of every finger, `[lower, upper]`
+    /// degrees, within -180..180 (`None`, the default: no limits). rapier
+    /// enforces them on the multibody joints, the first grasp's posture
+    /// must lie within them, and [`crate::Scene::joints_at_limit`] reports
+    /// a finger that reaches one.
+    pub joint_limits_deg: Option<[[f32; 2]; 3]>,
     /// The joint sensors' bias and noise (`None`, the default: exact
     /// sensors); see [`crate::sensors`].
     pub joint_sensors: Option<crate::sensors::JointSensorConfig>,
@@ -216,6 +222,7 @@ impl Default for HandConfig {
             joint_damping_nms: 1e-3,
             joint_armature_kgm2: 1e-5,
             tendons: None,
+            joint_limits_deg: None,
             joint_sensors: None,
         }
     }
@@ -323,6 +330,18 @@ pub struct SimConfig {
     pub seed: u64,
 }
 
+impl HandConfig {
+    /// Every finger's joint limits as twirl-core's, when
+    /// `joint_limits_deg` is given.
+    pub fn joint_limits(&self) -> Option<twirl_core::finger::JointLimits> {
+        self.joint_limits_deg
+            .map(|l| twirl_core::finger::JointLimits {
+                lower_rad: l.map(|[lo, _]| lo.to_radians()),
+                upper_rad: l.map(|[_, hi]| hi.to_radians()),
+            })
+    }
+}
+
 impl SimConfig {
     /// The defaults for `mode`: the three-link stand-in (the planar
     /// layout) in both modes. In 3D the bar is free in all six degrees of
@@ -415,6 +434,23 @@ impl SimConfig {
         non_negative("hand.joint_armature_kgm2", h.joint_armature_kgm2)?;
         if let Some(tendons) = &h.tendons {
             tendons.validate()?;
+        }
+        if let Some(limits) = &h.joint_limits_deg {
+            for (j, [lower, upper]) in limits.iter().enumerate() {
+                let field = |k| format!("hand.joint_limits_deg[{j}][{k}]");
+                finite(&field(0), *lower)?;
+                finite(&field(1), *upper)?;
+                if !(-180.0..=180.0).contains(lower) {
+                    return Err(ConfigError::new(field(0), lower, "must lie in -180..180"));
+                }
+                if !(*lower..=180.0).contains(upper) {
+                    return Err(ConfigError::new(
+                        field(1),
+                        upper,
+                        format!("must lie in {lower}..180 (at or above the lower limit)"),
+                    ));
+                }
+            }
         }
         if let Some(sensors) = &h.joint_sensors {
             sensors.validate()?;

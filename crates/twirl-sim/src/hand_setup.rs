@@ -262,6 +262,19 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
                 q
             }
         };
+        if let Some(limits) = h.joint_limits()
+            && let Err(e) = limits.check(&q)
+        {
+            return Err(ConfigError::new(
+                format!("hand.joint_limits_deg[{}]", e.joint - 1),
+                format!("[{}, {}]", e.lower.to_degrees(), e.upper.to_degrees()),
+                format!(
+                    "finger {i}'s first grasp needs joint {} at {} degrees",
+                    e.joint,
+                    e.angle.to_degrees()
+                ),
+            ));
+        }
         initial_joint_angles[i] = q;
     }
     Ok(HandSetup {

@@ -39,7 +39,7 @@ pub use hand_setup::{Elbow, HandSetup};
 pub use hold::{PinchGains, PinchHold};
 pub use line_contact::LineContactGains;
 pub use observe::{CapsulePose, FingerShape};
-pub use scene::{BarPose, FingertipShape, Scene};
+pub use scene::{BarPose, FingertipShape, JOINT_LIMIT_TOLERANCE_RAD, Scene};
 pub use sensors::{JointSensorConfig, JointSensorModel, JointSensors};
 pub use simulation::{
     CommandedLoad, HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary,

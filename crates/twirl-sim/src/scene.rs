@@ -32,6 +32,8 @@
 //!   frequency, 300 Hz by default) and `length_unit` is 1 cm: the default
 //!   1 m allows 5 mm of penetration.
 
+use twirl_core::finger::LimitSide;
+
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::bar_section::BarSection;
@@ -40,6 +42,11 @@ use crate::config_error::ConfigError;
 use crate::engine::Engine;
 use crate::hand_setup::{HandSetup, hand_setup};
 use crate::sensors::{JointSensorModel, JointSensors};
+
+/// How close to a joint limit counts as at it, rad: 0.5 degrees, above
+/// the few hundredths of a degree rapier's limit constraint lets a loaded
+/// joint press past it (tests/sim_joint_limits.rs).
+pub const JOINT_LIMIT_TOLERANCE_RAD: f32 = 0.5 * core::f32::consts::PI / 180.0;
 
 /// Radius of links 1 and 2 as colliders, m.
 pub const LINK_RADIUS_M: f32 = 0.004;
@@ -218,6 +225,24 @@ impl Scene {
             velocities,
             tendon_tensions_n: None,
         }
+    }
+
+    /// Which joints of each finger are at a limit of `hand.joint_limits_deg`
+    /// (within [`JOINT_LIMIT_TOLERANCE_RAD`]), from the true joint state:
+    /// all [`LimitSide::Free`] without limits. A simulation logs a finger
+    /// at a limit from this.
+    pub fn joints_at_limit(&self) -> [[LimitSide; 3]; 3] {
+        let Some(limits) = self.config.hand.joint_limits() else {
+            return [[LimitSide::Free; 3]; 3];
+        };
+        let q = self.true_joint_state().angles;
+        q.map(|finger| limits.at_limit(&finger, JOINT_LIMIT_TOLERANCE_RAD))
+    }
+
+    /// Whether each finger has a joint at a limit ([`Scene::joints_at_limit`]).
+    pub fn fingers_at_limit(&self) -> [bool; 3] {
+        self.joints_at_limit()
+            .map(|f| f.iter().any(|s| *s != LimitSide::Free))
     }
 
     /// The joint sensors' model, when `hand.joint_sensors` is given.

@@ -185,6 +185,9 @@ pub enum InverseKinematicsError {
         /// Which structural condition failed.
         reason: &'static str,
     },
+    /// The posture that reaches the target puts a joint outside its
+    /// limits (and so does the other elbow's).
+    OutsideJointLimits(super::limits::JointLimitError),
     /// The finger's geometry is unusable.
     Geometry(GeometryError),
 }
@@ -227,6 +230,7 @@ impl fmt::Display for InverseKinematicsError {
             Self::WrongLayout { expected, reason } => {
                 write!(f, "the finger is not of the {expected} layout: {reason}")
             }
+            Self::OutsideJointLimits(e) => write!(f, "target out of reach: {e}"),
             Self::Geometry(e) => write!(f, "finger geometry: {e}"),
         }
     }

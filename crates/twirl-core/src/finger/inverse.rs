@@ -61,6 +61,16 @@ pub enum ElbowBranch {
     Extended,
 }
 
+impl ElbowBranch {
+    /// The other branch.
+    pub fn other(self) -> Self {
+        match self {
+            Self::Flexed => Self::Extended,
+            Self::Extended => Self::Flexed,
+        }
+    }
+}
+
 fn wrong(expected: Layout, reason: &'static str) -> InverseKinematicsError {
     InverseKinematicsError::WrongLayout { expected, reason }
 }

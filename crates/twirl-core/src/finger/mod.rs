@@ -41,6 +41,7 @@ mod hand;
 pub mod inverse;
 mod kinematics;
 mod layout;
+mod limits;
 
 pub use chain::{ChainPosture, FingerChain, rotate, rotate_back};
 pub use error::{GeometryError, InverseKinematicsError, KinematicsError, Layout};
@@ -51,5 +52,6 @@ pub use hand::{HandGeometry, HandGeometryError, PlanarHandLayout, StanfordJplHan
 pub use inverse::ElbowBranch;
 pub use kinematics::{FingerKinematics, joint_torques};
 pub use layout::{AxialHandLayout, PlanarDimensions, StanfordJplDimensions};
+pub use limits::{JointLimitError, JointLimits, LimitSide};
 
 pub(crate) use kinematics::point_jacobian;

@@ -349,10 +349,16 @@ fn insert_finger(
         } else {
             to_glam(&finger.joints[j - 1].link)
         };
-        let revolute = RevoluteJointBuilder::new()
+        let mut revolute = RevoluteJointBuilder::new()
             .local_anchor1(anchor)
             .local_anchor2(Vector::ZERO)
             .contacts_enabled(false);
+        if let Some(limits) = h.joint_limits() {
+            // rapier2d's angle is about +z: a joint about -z runs the other way.
+            let (lo, hi) = (limits.lower_rad[j], limits.upper_rad[j]);
+            let s = signs[j];
+            revolute = revolute.limits([(lo * s).min(hi * s), (lo * s).max(hi * s)]);
+        }
         let Some(handle) = world.multibody_joints.insert(parent, body, revolute, true) else {
             return Err(not_planar("planar", "a link did not join its chain"));
         };

@@ -377,10 +377,13 @@ fn insert_finger(
         } else {
             to_glam(&finger.joints[j - 1].link)
         };
-        let revolute = RevoluteJointBuilder::new(to_glam(&joint.axis))
+        let mut revolute = RevoluteJointBuilder::new(to_glam(&joint.axis))
             .local_anchor1(anchor)
             .local_anchor2(Vector::ZERO)
             .contacts_enabled(false);
+        if let Some(limits) = h.joint_limits() {
+            revolute = revolute.limits([limits.lower_rad[j], limits.upper_rad[j]]);
+        }
         let handle = world
             .multibody_joints
             .insert(parent, body, revolute, true)
