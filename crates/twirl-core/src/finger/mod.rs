@@ -42,6 +42,7 @@ pub mod inverse;
 mod kinematics;
 mod layout;
 mod limits;
+mod palm;
 
 pub use chain::{ChainPosture, FingerChain, rotate, rotate_back};
 pub use error::{GeometryError, InverseKinematicsError, KinematicsError, Layout};
@@ -53,5 +54,6 @@ pub use inverse::ElbowBranch;
 pub use kinematics::{FingerKinematics, joint_torques};
 pub use layout::{AxialHandLayout, PlanarDimensions, StanfordJplDimensions};
 pub use limits::{JointLimitError, JointLimits, LimitSide};
+pub use palm::StanfordJplPalmLayout;
 
 pub(crate) use kinematics::point_jacobian;

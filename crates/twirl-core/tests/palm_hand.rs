@@ -1,0 +1,163 @@
+//! The Stanford/JPL hand on one palm (`StanfordJplPalmLayout`): the
+//! paper's structure (joint 1 across the parallel joints 2 and 3, the thumb
+//! opposing two fingers, one palm, l_f = 5 cm of a 6 cm distal cylinder),
+//! the twirling posture laying each fingertip along the bar on its face
+//! within the joint limits, joint 1 off the bar's axis, the bar clear of
+//! the links, and bad fields named.
+
+use nalgebra::Vector3;
+use twirl_core::finger::{
+    ElbowBranch, GeometryError, InverseKinematicsError, StanfordJplPalmLayout,
+};
+
+#[test]
+fn the_hand_has_the_papers_structure_on_one_palm() {
+    let layout = StanfordJplPalmLayout::default();
+    let hand = layout.hand().unwrap();
+    let palm_z = layout.contact_height + layout.palm_height;
+    for (i, f) in hand.fingers.iter().enumerate() {
+        let k = f.kinematics(&[0.0; 3]).unwrap();
+        let [a1, a2, a3] = k.joint_axes;
+        assert!(
+            a1.dot(&a2).abs() < 1e-6,
+            "finger {i}: joint 1 across joint 2"
+        );
+        assert!(
+            (a2 - a3).norm() < 1e-6,
+            "finger {i}: joints 2 and 3 parallel"
+        );
+        // Every joint 1 on the palm, pointing out of it toward the bar.
+        assert!((f.base_position.z - palm_z).abs() < 1e-6, "finger {i}");
+        assert!((a1 - -Vector3::z()).norm() < 1e-6, "finger {i}");
+        // The paper's l_f and "about 1 cm" beyond it to the tip.
+        assert!((f.contact_length() - 0.05).abs() < 1e-6);
+        assert!((f.distal_length - 0.06).abs() < 1e-6);
+        // Joint 1 is nowhere near the bar's axis: outside the bar.
+        let off_axis = Vector3::new(f.base_position.x, f.base_position.y, 0.0).norm();
+        assert!(
+            off_axis > 0.5 * layout.bar_across_flats + 0.01,
+            "finger {i}: {off_axis}"
+        );
+    }
+    // The thumb on one side of the palm, the two fingers on the other.
+    let [t, f2, f3] = hand.fingers.map(|f| f.base_position);
+    assert!(t.y < 0.0 && f2.y > 0.0 && f3.y > 0.0);
+    assert!((f3.x - f2.x - layout.finger_separation).abs() < 1e-6);
+}
+
+#[test]
+fn the_twirling_posture_lays_each_fingertip_along_the_bar_on_its_face() {
+    let layout = StanfordJplPalmLayout::default();
+    let hand = layout.hand().unwrap();
+    let q = layout.nominal_joint_angles().unwrap();
+    let t = layout.middle_link_tilt().unwrap();
+    let contacts = layout.nominal_contacts();
+    for (i, f) in hand.fingers.iter().enumerate() {
+        // (0, t, -t), within the limits.
+        assert!(q[i][0].abs() < 1e-4, "finger {i}: {:?}", q[i]);
+        assert!(
+            (q[i][1] - t).abs() < 1e-4 && (q[i][2] + t).abs() < 1e-4,
+            "{:?}",
+            q[i]
+        );
+        layout.joint_limits.check(&q[i]).unwrap();
+        let k = f.kinematics(&q[i]).unwrap();
+        let (contact, normal) = contacts[i];
+        // The distal link along the bar (-z), its pad pressing into the
+        // face, the servo point r_f outside the contact.
+        assert!((k.distal_direction - -Vector3::z()).norm() < 1e-4, "{i}");
+        assert!(
+            (k.pad_direction - normal).norm() < 1e-4,
+            "{i}: {}",
+            k.pad_direction
+        );
+        let r_f = layout.dimensions.fingertip_radius;
+        assert!((k.tip - (contact - normal * r_f)).norm() < 1e-5, "{i}");
+        // The thumb's pad faces the fingers' pads across the bar.
+        assert!(normal.dot(&contacts[0].1) * if i == 0 { 1.0 } else { -1.0 } > 0.99);
+    }
+    // t near 45 degrees: far from the straight, singular finger.
+    assert!((t.to_degrees() - 44.43).abs() < 0.01, "{}", t.to_degrees());
+}
+
+#[test]
+fn an_eight_cm_bar_clears_the_links_and_carries_the_whole_fingertip() {
+    let layout = StanfordJplPalmLayout::default();
+    let (above, beyond) = layout.bar_end_clearances(0.08);
+    assert!((above - 0.01).abs() < 1e-6, "{above}");
+    assert!((beyond - 0.025).abs() < 1e-6, "{beyond}");
+    // A 10 cm bar's end would sit at joint 3: the middle link over it.
+    assert!(layout.bar_end_clearances(0.1).0 <= 0.0);
+    // Too short a bar leaves the fingertip's end hanging past its far end.
+    assert!(layout.bar_end_clearances(0.02).1 < 0.0);
+}
+
+#[test]
+fn a_palm_too_far_or_too_close_leaves_the_fingertip_tilted_or_refused() {
+    // A palm 5 mm farther: still a posture, the distal link tilted.
+    let mut layout = StanfordJplPalmLayout::default();
+    layout.palm_height += 0.005;
+    let q = layout.nominal_joint_angles().unwrap();
+    let tilt = (q[0][1] + q[0][2]).abs();
+    assert!(tilt > 1f32.to_radians(), "{}", tilt.to_degrees());
+    // Mounts that the middle link cannot bring to the bar: refused.
+    let far = StanfordJplPalmLayout {
+        mount_offset: 0.09,
+        ..StanfordJplPalmLayout::default()
+    };
+    assert_eq!(
+        far.hand().err(),
+        Some(GeometryError::OutOfRange {
+            field: "mount_offset",
+            value: 0.09
+        })
+    );
+    let near = StanfordJplPalmLayout {
+        mount_offset: 0.02,
+        ..StanfordJplPalmLayout::default()
+    };
+    assert!(near.hand().is_err());
+    // Joint limits that exclude the twirling posture: refused, not
+    // commanded.
+    let mut tight = StanfordJplPalmLayout::default();
+    tight.joint_limits.upper_rad[1] = 0.3;
+    assert!(matches!(
+        tight.nominal_joint_angles(),
+        Err(InverseKinematicsError::OutsideJointLimits(e)) if e.joint == 2
+    ));
+    // Non-finite fields are named, never a panic.
+    let bad = StanfordJplPalmLayout {
+        palm_height: f32::NAN,
+        ..StanfordJplPalmLayout::default()
+    };
+    assert!(matches!(
+        bad.hand(),
+        Err(GeometryError::NotFinite {
+            field: "palm_height",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn inverse_kinematics_within_the_limits_round_trips_round_the_posture() {
+    let layout = StanfordJplPalmLayout::default();
+    let hand = layout.hand().unwrap();
+    let q0 = layout.nominal_joint_angles().unwrap();
+    for (i, f) in hand.fingers.iter().enumerate() {
+        for dq in [[0.1, 0.0, 0.0], [-0.2, 0.1, -0.1], [0.0, -0.3, 0.2]] {
+            let q = [q0[i][0] + dq[0], q0[i][1] + dq[1], q0[i][2] + dq[2]];
+            let target = f.kinematics(&q).unwrap().tip;
+            let back = f
+                .inverse_kinematics_stanford_jpl_within(
+                    &target,
+                    ElbowBranch::Extended,
+                    &layout.joint_limits,
+                )
+                .unwrap();
+            for (a, b) in back.iter().zip(&q) {
+                assert!((a - b).abs() < 1e-3, "finger {i}: {back:?} vs {q:?}");
+            }
+        }
+    }
+}
