@@ -64,6 +64,14 @@ pub enum HandLayoutKind {
     /// bar and barely roll, so the gait's contact pattern walks off the
     /// faces by the second ([`SimConfig::for_mode`]).
     StanfordJpl,
+    /// The Stanford/JPL hand as the paper used it (twirl-core's
+    /// `StanfordJplPalmLayout`): three fingers on one palm across the bar's
+    /// +z end, the thumb opposing two fingers, every joint 1 outside the
+    /// bar, l_f = 5 cm, the distal cylinders along the bar, and the
+    /// layout's joint limits. [`SimConfig::for_layout`] gives it its 8 cm
+    /// bar (joint 3 1 cm above the bar's end) and its limits. 3D mode; no
+    /// gait twirls on it yet.
+    StanfordJplPalm,
 }
 
 /// The bar.
@@ -370,6 +378,17 @@ impl SimConfig {
         if layout == HandLayoutKind::StanfordJpl {
             config.hand.finger_spacing_m = 0.012;
         }
+        if layout == HandLayoutKind::StanfordJplPalm {
+            let palm = twirl_core::finger::StanfordJplPalmLayout::default();
+            config.hand.finger_spacing_m = palm.finger_separation;
+            // Joint 3 1 cm above the bar's end, the fingertip's end 2.5 cm
+            // inside the other (the layout's `bar_end_clearances`).
+            config.bar.length_m = 0.08;
+            let l = palm.joint_limits;
+            config.hand.joint_limits_deg = Some(core::array::from_fn(|j| {
+                [l.lower_rad[j].to_degrees(), l.upper_rad[j].to_degrees()]
+            }));
+        }
         config
     }
 
@@ -394,12 +413,12 @@ impl SimConfig {
         positive("hand.fingertip_radius_m", h.fingertip_radius_m)?;
         non_negative("hand.fingertip_line_length_m", h.fingertip_line_length_m)?;
         if h.fingertip_shape == crate::scene::FingertipShape::Point
-            && h.layout != HandLayoutKind::StanfordJpl
+            && h.layout == HandLayoutKind::Planar
         {
             return Err(ConfigError::new(
                 "hand.fingertip_shape",
                 "point",
-                "only the stanford_jpl layout has a point fingertip",
+                "only the stanford_jpl layouts have a point fingertip",
             ));
         }
         non_negative("hand.finger_spacing_m", h.finger_spacing_m)?;
@@ -499,7 +518,11 @@ impl SimConfig {
             if h.layout != HandLayoutKind::Planar {
                 return Err(ConfigError::new(
                     "hand.layout",
-                    "stanford_jpl",
+                    if h.layout == HandLayoutKind::StanfordJpl {
+                        "stanford_jpl"
+                    } else {
+                        "stanford_jpl_palm"
+                    },
                     "the rapier2d planar scene needs every joint along the bar (physics.planar_engine = \"rapier3d\" takes any hand)",
                 ));
             }
@@ -637,7 +660,7 @@ mod tests {
         c.hand.fingertip_shape = crate::scene::FingertipShape::Point;
         assert_eq!(
             c.validate_fields().unwrap_err().to_string(),
-            "hand.fingertip_shape = point: only the stanford_jpl layout has a point fingertip"
+            "hand.fingertip_shape = point: only the stanford_jpl layouts have a point fingertip"
         );
         c.hand.layout = HandLayoutKind::StanfordJpl;
         c.validate_fields().unwrap();

@@ -20,7 +20,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use twirl_core::finger::{
     AxialHandLayout, ElbowBranch, HandGeometry, PlanarDimensions, PlanarHandLayout,
-    StanfordJplDimensions,
+    StanfordJplDimensions, StanfordJplPalmLayout,
 };
 
 use crate::bar_section::BarSection;
@@ -207,11 +207,17 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
             .hand()
             .map_err(|e| layout_error(&e))?
         }
+        HandLayoutKind::StanfordJplPalm => palm_layout(config, across)
+            .hand()
+            .map_err(|e| layout_error(&e))?,
     };
 
     let elbow = match (h.elbow, h.layout) {
         (Elbow::Flexed, _) | (Elbow::Auto, HandLayoutKind::StanfordJpl) => ElbowBranch::Flexed,
-        (Elbow::Extended, _) | (Elbow::Auto, HandLayoutKind::Planar) => ElbowBranch::Extended,
+        (Elbow::Extended, _)
+        | (Elbow::Auto, HandLayoutKind::Planar | HandLayoutKind::StanfordJplPalm) => {
+            ElbowBranch::Extended
+        }
     };
     let mut initial_joint_angles = [[0.0; 3]; 3];
     for i in 0..3 {
@@ -261,6 +267,13 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
                 contacts[i] = flat_tip + normals[i] * r_f;
                 q
             }
+            HandLayoutKind::StanfordJplPalm => finger
+                .inverse_kinematics_stanford_jpl_within(
+                    &tip,
+                    elbow,
+                    &h.joint_limits().unwrap_or_default(),
+                )
+                .map_err(|e| reach_error(&e))?,
         };
         if let Some(limits) = h.joint_limits()
             && let Err(e) = limits.check(&q)
@@ -284,6 +297,26 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         normals,
         faces: placements.map(|p| p.face),
     })
+}
+
+/// twirl-core's palm hand for this bar (`across` its flats) and these
+/// fingertips: the layout's choices otherwise (its palm height lays the
+/// distal links along a bar of this size).
+fn palm_layout(config: &SimConfig, across: f32) -> StanfordJplPalmLayout {
+    let h = &config.hand;
+    let mut layout = StanfordJplPalmLayout {
+        dimensions: StanfordJplDimensions {
+            fingertip_radius: h.fingertip_radius_m,
+            ..StanfordJplPalmLayout::default().dimensions
+        },
+        bar_across_flats: across,
+        finger_separation: h.finger_spacing_m,
+        ..StanfordJplPalmLayout::default()
+    };
+    if let Ok(height) = layout.line_contact_palm_height() {
+        layout.palm_height = height;
+    }
+    layout
 }
 
 /// `direction` turned `degrees` counter-clockwise about +z.

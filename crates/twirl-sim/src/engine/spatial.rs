@@ -340,7 +340,7 @@ fn insert_finger(
             link_colliders.push(world.insert_collider(c, Some(body)));
         } else {
             let distal = link.normalize() * finger.distal_length;
-            let point = h.layout == HandLayoutKind::StanfordJpl && shape == FingertipShape::Point;
+            let point = h.layout != HandLayoutKind::Planar && shape == FingertipShape::Point;
             let shaft = if point {
                 ColliderBuilder::ball(finger.fingertip_radius).translation(link)
             } else {
