@@ -48,6 +48,10 @@ pub enum LayoutArg {
     /// The Stanford/JPL finger, its distal link lying along the bar (3d only).
     #[value(name = "stanford-jpl")]
     StanfordJpl,
+    /// The paper's Stanford/JPL hand: three fingers on one palm, l_f 5 cm, an 8 cm bar and
+    /// joint limits (3d; holds the bar, no gait twirls on it yet)
+    #[value(name = "stanford-jpl-palm")]
+    StanfordJplPalm,
 }
 
 /// `--gait`: which gait drives the hand.
@@ -92,6 +96,7 @@ impl From<LayoutArg> for HandLayoutKind {
         match l {
             LayoutArg::Planar => HandLayoutKind::Planar,
             LayoutArg::StanfordJpl => HandLayoutKind::StanfordJpl,
+            LayoutArg::StanfordJplPalm => HandLayoutKind::StanfordJplPalm,
         }
     }
 }
@@ -275,10 +280,18 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
         let defaults = SimConfig::for_layout(config.sim.mode, layout.into());
         config.sim.hand.layout = defaults.hand.layout;
         config.sim.hand.finger_spacing_m = defaults.hand.finger_spacing_m;
+        if layout == LayoutArg::StanfordJplPalm {
+            // The layout's bar and joint ranges come with it.
+            config.sim.bar.length_m = defaults.bar.length_m;
+            config.sim.hand.joint_limits_deg = defaults.hand.joint_limits_deg;
+        }
     }
     if let Some(gait) = args.gait {
         config.gait.kind = gait.into();
-    } else if args.layout == Some(LayoutArg::StanfordJpl) {
+    } else if matches!(
+        args.layout,
+        Some(LayoutArg::StanfordJpl | LayoutArg::StanfordJplPalm)
+    ) {
         // The paper gait steers the planar fingers' spare joint; this finger has none.
         config.gait.kind = twirl_sim::GaitKind::Sweep;
     }
@@ -660,6 +673,12 @@ mod tests {
         assert_eq!(c.sim.mode, Mode::ThreeD);
         assert_eq!(c.sim.hand.layout, HandLayoutKind::StanfordJpl);
         assert_eq!(c.sim.hand.finger_spacing_m, 0.012);
+        // The palm hand brings its bar, its joint limits and the sweep gait.
+        let palm = config(&["--mode", "3d", "--layout", "stanford-jpl-palm"]).unwrap();
+        assert_eq!(palm.sim.hand.layout, HandLayoutKind::StanfordJplPalm);
+        assert_eq!(palm.sim.bar.length_m, 0.08);
+        assert!(palm.sim.hand.joint_limits_deg.is_some());
+        assert_eq!(palm.gait.kind, twirl_sim::GaitKind::Sweep);
         // --mode alone keeps the layout: the stand-in in both modes.
         let three_d = config(&["--mode", "3d"]).unwrap();
         assert_eq!(three_d.sim.hand.layout, HandLayoutKind::Planar);
