@@ -26,8 +26,9 @@ pub struct TendonConfig {
     /// Greatest tension, N: beyond it a torque request is refused.
     pub max_tension_n: f32,
     /// Period of the tension servo, s. 1 ms: at the paper's 10 ms the
-    /// discrete loop below is stable only for kp < 1.9 (see
-    /// [`crate::tendon_motor`]), and the paper blamed its speed limit on
+    /// discrete loop below is stable only for kp < 2.3 with these motors
+    /// (2.2 with a massless rotor; [`TendonConfig::stability_limit_kp`]),
+    /// against 23.7 at 1 ms, and the paper blamed its speed limit on
     /// "instability at the tendon servo level".
     pub servo_period_s: f32,
     /// Proportional gain of the tension PD, N per N. High, as the paper
@@ -224,7 +225,7 @@ mod tests {
     fn each_bad_field_is_named_with_its_value() {
         type Edit = fn(&mut TendonConfig);
         // (edit, field under hand.tendons, value named).
-        let cases: [(Edit, &str, &str); 8] = [
+        let cases: [(Edit, &str, &str); 9] = [
             (|t| t.kp = -1.0, "kp", "-1"),
             (|t| t.pulley_radii_m[1] = 0.0, "pulley_radii_m[1]", "0"),
             (|t| t.min_tension_n = -1.0, "min_tension_n", "-1"),
@@ -240,6 +241,11 @@ mod tests {
                 |t| t.coulomb_friction_nm = 0.01,
                 "coulomb_friction_nm",
                 "0.01",
+            ),
+            (
+                |t| t.rotor_inertia_kgm2 = -1e-6,
+                "rotor_inertia_kgm2",
+                "-0.000001",
             ),
         ];
         for (edit, name, value) in cases {
