@@ -64,6 +64,14 @@ pub enum HandLayoutKind {
     /// bar and barely roll, so the gait's contact pattern walks off the
     /// faces by the second ([`SimConfig::for_mode`]).
     StanfordJpl,
+    /// The Stanford/JPL hand as the paper used it (twirl-core's
+    /// `StanfordJplPalmLayout`): three fingers on one palm across the bar's
+    /// +z end, the thumb opposing two fingers, every joint 1 outside the
+    /// bar, l_f = 5 cm, the distal cylinders along the bar, and the
+    /// layout's joint limits. [`SimConfig::for_layout`] gives it its 8 cm
+    /// bar (joint 3 1 cm above the bar's end) and its limits. 3D mode; no
+    /// gait twirls on it yet.
+    StanfordJplPalm,
 }
 
 /// The bar.
@@ -177,8 +185,16 @@ pub struct HandConfig {
     /// the servo's own damping.
     pub joint_damping_nms: f32,
     /// Reflected motor inertia added to every joint, kg m^2 (MuJoCo's
-    /// armature). It bounds how fast explicit servo damping may act on the
-    /// light distal link.
+    /// armature). 1e-5: the tendon motors' rotors (`hand.tendons.rotor_inertia_kgm2`,
+    /// 2e-6 each) seen at the joints through stiff tendons,
+    /// `sum_i J (A_ji / r_c)^2` ([`crate::TendonConfig::reflected_joint_inertia_kgm2`]),
+    /// are 6.8e-6, 8.2e-6 and 2.8e-6 at joints 1, 2, 3; the largest rounded
+    /// up, for the pulleys and the joint's own shaft (tests/tendon_stability.rs
+    /// checks the relation). With the tendon model on, the rotors are also
+    /// modelled behind the tendons' compliance, so the armature then counts
+    /// them twice, a difference of at most 1e-5 kg m^2 kept for one value in
+    /// both cases. It also bounds how fast explicit servo damping may act on
+    /// the light distal link.
     pub joint_armature_kgm2: f32,
     /// The tendon model (tension servo, tendons, motors with stiction)
     /// between the controller and the joints; `None` (the default): the
@@ -191,6 +207,15 @@ pub struct HandConfig {
     /// them logs the configuration it logged before they existed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tactile: Option<crate::tactile::TactileConfig>,
+    /// The range of joints 1, 2, 3 of every finger, `[lower, upper]`
+    /// degrees, within -180..180 (`None`, the default: no limits). rapier
+    /// enforces them on the multibody joints, the first grasp's posture
+    /// must lie within them, and [`crate::Scene::joints_at_limit`] reports
+    /// a finger that reaches one.
+    pub joint_limits_deg: Option<[[f32; 2]; 3]>,
+    /// The joint sensors' bias and noise (`None`, the default: exact
+    /// sensors); see [`crate::sensors`].
+    pub joint_sensors: Option<crate::sensors::JointSensorConfig>,
 }
 
 impl Default for HandConfig {
@@ -213,6 +238,8 @@ impl Default for HandConfig {
             joint_armature_kgm2: 1e-5,
             tendons: None,
             tactile: None,
+            joint_limits_deg: None,
+            joint_sensors: None,
         }
     }
 }
@@ -319,6 +346,18 @@ pub struct SimConfig {
     pub seed: u64,
 }
 
+impl HandConfig {
+    /// Every finger's joint limits as twirl-core's, when
+    /// `joint_limits_deg` is given.
+    pub fn joint_limits(&self) -> Option<twirl_core::finger::JointLimits> {
+        self.joint_limits_deg
+            .map(|l| twirl_core::finger::JointLimits {
+                lower_rad: l.map(|[lo, _]| lo.to_radians()),
+                upper_rad: l.map(|[_, hi]| hi.to_radians()),
+            })
+    }
+}
+
 impl SimConfig {
     /// The defaults for `mode`: the three-link stand-in (the planar
     /// layout) in both modes. In 3D the bar is free in all six degrees of
@@ -347,6 +386,17 @@ impl SimConfig {
         if layout == HandLayoutKind::StanfordJpl {
             config.hand.finger_spacing_m = 0.012;
         }
+        if layout == HandLayoutKind::StanfordJplPalm {
+            let palm = twirl_core::finger::StanfordJplPalmLayout::default();
+            config.hand.finger_spacing_m = palm.finger_separation;
+            // Joint 3 1 cm above the bar's end, the fingertip's end 2.5 cm
+            // inside the other (the layout's `bar_end_clearances`).
+            config.bar.length_m = 0.08;
+            let l = palm.joint_limits;
+            config.hand.joint_limits_deg = Some(core::array::from_fn(|j| {
+                [l.lower_rad[j].to_degrees(), l.upper_rad[j].to_degrees()]
+            }));
+        }
         config
     }
 
@@ -371,12 +421,12 @@ impl SimConfig {
         positive("hand.fingertip_radius_m", h.fingertip_radius_m)?;
         non_negative("hand.fingertip_line_length_m", h.fingertip_line_length_m)?;
         if h.fingertip_shape == crate::scene::FingertipShape::Point
-            && h.layout != HandLayoutKind::StanfordJpl
+            && h.layout == HandLayoutKind::Planar
         {
             return Err(ConfigError::new(
                 "hand.fingertip_shape",
                 "point",
-                "only the stanford_jpl layout has a point fingertip",
+                "only the stanford_jpl layouts have a point fingertip",
             ));
         }
         non_negative("hand.finger_spacing_m", h.finger_spacing_m)?;
@@ -415,6 +465,26 @@ impl SimConfig {
         if let Some(tactile) = &h.tactile {
             positive("physics.dt_s", self.physics.dt_s)?;
             tactile.validate("hand.tactile", h.fingertip_radius_m, self.physics.dt_s)?;
+        }
+        if let Some(limits) = &h.joint_limits_deg {
+            for (j, [lower, upper]) in limits.iter().enumerate() {
+                let field = |k| format!("hand.joint_limits_deg[{j}][{k}]");
+                finite(&field(0), *lower)?;
+                finite(&field(1), *upper)?;
+                if !(-180.0..=180.0).contains(lower) {
+                    return Err(ConfigError::new(field(0), lower, "must lie in -180..180"));
+                }
+                if !(*lower..=180.0).contains(upper) {
+                    return Err(ConfigError::new(
+                        field(1),
+                        upper,
+                        format!("must lie in {lower}..180 (at or above the lower limit)"),
+                    ));
+                }
+            }
+        }
+        if let Some(sensors) = &h.joint_sensors {
+            sensors.validate()?;
         }
         if let Some(contacts) = &h.contacts {
             for (i, c) in contacts.iter().enumerate() {
@@ -460,7 +530,11 @@ impl SimConfig {
             if h.layout != HandLayoutKind::Planar {
                 return Err(ConfigError::new(
                     "hand.layout",
-                    "stanford_jpl",
+                    if h.layout == HandLayoutKind::StanfordJpl {
+                        "stanford_jpl"
+                    } else {
+                        "stanford_jpl_palm"
+                    },
                     "the rapier2d planar scene needs every joint along the bar (physics.planar_engine = \"rapier3d\" takes any hand)",
                 ));
             }
@@ -598,7 +672,7 @@ mod tests {
         c.hand.fingertip_shape = crate::scene::FingertipShape::Point;
         assert_eq!(
             c.validate_fields().unwrap_err().to_string(),
-            "hand.fingertip_shape = point: only the stanford_jpl layout has a point fingertip"
+            "hand.fingertip_shape = point: only the stanford_jpl layouts have a point fingertip"
         );
         c.hand.layout = HandLayoutKind::StanfordJpl;
         c.validate_fields().unwrap();

@@ -32,6 +32,8 @@
 //!   frequency, 300 Hz by default) and `length_unit` is 1 cm: the default
 //!   1 m allows 5 mm of penetration.
 
+use twirl_core::finger::LimitSide;
+
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::bar_section::BarSection;
@@ -39,7 +41,12 @@ use crate::config::SimConfig;
 use crate::config_error::ConfigError;
 use crate::engine::Engine;
 use crate::hand_setup::{HandSetup, hand_setup};
-use crate::sensors::JointSensors;
+use crate::sensors::{JointSensorModel, JointSensors};
+
+/// How close to a joint limit counts as at it, rad: 0.5 degrees, above
+/// the few hundredths of a degree rapier's limit constraint lets a loaded
+/// joint press past it (tests/sim_joint_limits.rs).
+pub const JOINT_LIMIT_TOLERANCE_RAD: f32 = 0.5 * core::f32::consts::PI / 180.0;
 
 /// Radius of links 1 and 2 as colliders, m.
 pub const LINK_RADIUS_M: f32 = 0.004;
@@ -101,6 +108,7 @@ pub struct Scene {
     torques: [[f32; 3]; 3],
     bar_moment: Vector3<f32>,
     steps: u64,
+    joint_sensors: Option<JointSensorModel>,
 }
 
 impl Scene {
@@ -126,6 +134,11 @@ impl Scene {
             torques: [[0.0; 3]; 3],
             bar_moment: Vector3::zeros(),
             steps: 0,
+            joint_sensors: config
+                .hand
+                .joint_sensors
+                .as_ref()
+                .map(|c| JointSensorModel::new(c, config.seed)),
         })
     }
 
@@ -192,14 +205,49 @@ impl Scene {
         self.engine.bar_pose()
     }
 
-    /// What the hand's joint sensors read.
+    /// What the hand's joint sensors read: the true joint state, with the
+    /// bias and noise of `hand.joint_sensors` when it is given (the same
+    /// reading throughout a physics step).
     pub fn joint_sensors(&self) -> JointSensors {
+        let truth = self.true_joint_state();
+        match &self.joint_sensors {
+            Some(model) => model.read(&truth, self.steps),
+            None => truth,
+        }
+    }
+
+    /// Ground truth: the joint angles and velocities as rapier has them
+    /// (never for the controller).
+    pub fn true_joint_state(&self) -> JointSensors {
         let (angles, velocities) = self.engine.joint_state();
         JointSensors {
             angles,
             velocities,
             tendon_tensions_n: None,
         }
+    }
+
+    /// Which joints of each finger are at a limit of `hand.joint_limits_deg`
+    /// (within [`JOINT_LIMIT_TOLERANCE_RAD`]), from the true joint state:
+    /// all [`LimitSide::Free`] without limits. A simulation logs a finger
+    /// at a limit from this.
+    pub fn joints_at_limit(&self) -> [[LimitSide; 3]; 3] {
+        let Some(limits) = self.config.hand.joint_limits() else {
+            return [[LimitSide::Free; 3]; 3];
+        };
+        let q = self.true_joint_state().angles;
+        q.map(|finger| limits.at_limit(&finger, JOINT_LIMIT_TOLERANCE_RAD))
+    }
+
+    /// Whether each finger has a joint at a limit ([`Scene::joints_at_limit`]).
+    pub fn fingers_at_limit(&self) -> [bool; 3] {
+        self.joints_at_limit()
+            .map(|f| f.iter().any(|s| *s != LimitSide::Free))
+    }
+
+    /// The joint sensors' model, when `hand.joint_sensors` is given.
+    pub fn joint_sensor_model(&self) -> Option<&JointSensorModel> {
+        self.joint_sensors.as_ref()
     }
 
     /// World position of finger `f`'s nominal fingertip point (ground

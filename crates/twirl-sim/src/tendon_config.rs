@@ -26,8 +26,9 @@ pub struct TendonConfig {
     /// Greatest tension, N: beyond it a torque request is refused.
     pub max_tension_n: f32,
     /// Period of the tension servo, s. 1 ms: at the paper's 10 ms the
-    /// discrete loop below is stable only for kp < 4 (see
-    /// [`crate::tendon_motor`]), and the paper blamed its speed limit on
+    /// discrete loop below is stable only for kp < 2.3 with these motors
+    /// (2.2 with a massless rotor; [`TendonConfig::stability_limit_kp`]),
+    /// against 23.7 at 1 ms, and the paper blamed its speed limit on
     /// "instability at the tendon servo level".
     pub servo_period_s: f32,
     /// Proportional gain of the tension PD, N per N. High, as the paper
@@ -52,6 +53,16 @@ pub struct TendonConfig {
     pub stiction_nm: f32,
     /// Sliding (Coulomb) friction torque of each motor, N m (<= stiction).
     pub coulomb_friction_nm: f32,
+    /// Inertia of each motor's rotor at the capstan's shaft, kg m^2 (0: a
+    /// massless rotor). An assumption, as the paper gives no motor: a small
+    /// DC motor driving its capstan directly, its rotor taken as a solid
+    /// cylinder 16 mm across and 30 mm long of iron and copper (about 8000
+    /// kg/m^3): 48 g, `m r^2 / 2 = 1.5e-6`, rounded up to 2e-6 for the
+    /// shaft and capstan. Through the 6 mm capstan the tendon carries it
+    /// as a mass `J / r_c^2` of 56 g ([`MotorTendonParams::reflected_mass_kg`]);
+    /// a gearhead of ratio N between rotor and capstan would multiply it
+    /// by N^2.
+    pub rotor_inertia_kgm2: f32,
 }
 
 impl Default for TendonConfig {
@@ -71,6 +82,7 @@ impl Default for TendonConfig {
             motor_damping_nms: 1.8e-3,
             stiction_nm: 3e-3,
             coulomb_friction_nm: 2e-3,
+            rotor_inertia_kgm2: 2e-6,
         }
     }
 }
@@ -120,6 +132,7 @@ impl TendonConfig {
         positive("hand.tendons.motor_damping_nms", self.motor_damping_nms)?;
         non_negative("hand.tendons.stiction_nm", self.stiction_nm)?;
         non_negative("hand.tendons.coulomb_friction_nm", self.coulomb_friction_nm)?;
+        non_negative("hand.tendons.rotor_inertia_kgm2", self.rotor_inertia_kgm2)?;
         if self.coulomb_friction_nm > self.stiction_nm {
             return Err(ConfigError::new(
                 "hand.tendons.coulomb_friction_nm",
@@ -177,7 +190,30 @@ impl TendonConfig {
             motor_damping_nms: self.motor_damping_nms,
             stiction_nm: self.stiction_nm,
             coulomb_friction_nm: self.coulomb_friction_nm,
+            rotor_inertia_kgm2: self.rotor_inertia_kgm2,
         }
+    }
+
+    /// The motors' rotor inertia reflected to each joint through stiff
+    /// tendons, kg m^2: joint j turning at qdot turns motor i at
+    /// `A_ji qdot / r_c`, so the rotors add `sum_i J (A_ji / r_c)^2`. It
+    /// is what `hand.joint_armature_kgm2` stands for when the tendon model
+    /// is off (see [`crate::HandConfig::joint_armature_kgm2`]).
+    pub fn reflected_joint_inertia_kgm2(&self) -> Result<[f32; 3], ConfigError> {
+        let routing = self.finger_tendons()?.routing;
+        let a = routing.matrix();
+        let rc = self.capstan_radius_m;
+        Ok(core::array::from_fn(|j| {
+            (0..4)
+                .map(|i| self.rotor_inertia_kgm2 * (a[(j, i)] / rc).powi(2))
+                .sum()
+        }))
+    }
+
+    /// The tension servo's stability limit on `kp` at this period and these
+    /// motors ([`MotorTendonParams::stability_limit_kp`]).
+    pub fn stability_limit_kp(&self) -> Option<f32> {
+        self.motor().stability_limit_kp(self.servo_period_s)
     }
 }
 
@@ -189,7 +225,7 @@ mod tests {
     fn each_bad_field_is_named_with_its_value() {
         type Edit = fn(&mut TendonConfig);
         // (edit, field under hand.tendons, value named).
-        let cases: [(Edit, &str, &str); 8] = [
+        let cases: [(Edit, &str, &str); 9] = [
             (|t| t.kp = -1.0, "kp", "-1"),
             (|t| t.pulley_radii_m[1] = 0.0, "pulley_radii_m[1]", "0"),
             (|t| t.min_tension_n = -1.0, "min_tension_n", "-1"),
@@ -205,6 +241,11 @@ mod tests {
                 |t| t.coulomb_friction_nm = 0.01,
                 "coulomb_friction_nm",
                 "0.01",
+            ),
+            (
+                |t| t.rotor_inertia_kgm2 = -1e-6,
+                "rotor_inertia_kgm2",
+                "-0.000001",
             ),
         ];
         for (edit, name, value) in cases {
