@@ -224,7 +224,7 @@ impl TwirlController {
             offset_left: [1.0; 3],
             status,
             last_output: None,
-            line_contacts: (layout == HandLayoutKind::StanfordJpl)
+            line_contacts: (layout != HandLayoutKind::Planar)
                 .then(|| pose.kinematics.map(|k| k.distal_direction)),
             paper: None,
             pose: None,
