@@ -1,0 +1,113 @@
+//! The bar's pose estimated from the joint sensors alone, beside the paper
+//! gait in a real run, scored against ground truth: what is observable
+//! (the angle with two fingers on one face, the centre across the held
+//! faces) stays close; what is not (the centre along them) is reckoned and
+//! drifts, and is reported apart.
+
+use twirl_sim::{
+    FailureLimits, GaitSettings, HandController, Mode, Scene, SimConfig, Simulation,
+    TwirlController, WRONG_FACE_DEG, paper_contacts, paper_leans,
+};
+
+fn paper_scene(mode: Mode) -> SimConfig {
+    let mut config = SimConfig::for_mode(mode);
+    let settings = GaitSettings::default();
+    let section = config.validate_fields().unwrap();
+    config.hand.contacts =
+        Some(paper_contacts(&section, config.hand.fingertip_radius_m, &settings.paper).unwrap());
+    config.hand.distal_lean_deg = Some(paper_leans(&settings.paper));
+    config
+}
+
+fn simulation(config: &SimConfig) -> Simulation<TwirlController> {
+    let scene = Scene::new(config).unwrap();
+    let controller =
+        TwirlController::for_gait(&scene, config, &GaitSettings::default(), 1e-3).unwrap();
+    let limits = FailureLimits {
+        jam_time_s: 3.0,
+        wrong_face_deg: WRONG_FACE_DEG,
+        ..FailureLimits::default()
+    };
+    Simulation::new(config, controller, limits).unwrap()
+}
+
+#[test]
+fn the_estimate_follows_the_bar_where_the_fingertips_see_it() {
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let config = paper_scene(mode);
+        let mut sim = simulation(&config);
+        let mut three_down_worst_deg: f32 = 0.0;
+        let mut slip_since: Option<f64> = None;
+        while sim.failure().is_none() && sim.regrasps().len() < 3 && sim.scene().time_s() < 6.0 {
+            sim.step();
+            let progress = sim.controller().progress();
+            let Some(estimate) = progress.object_estimate else {
+                continue;
+            };
+            // In the slip all three fingers are down, two on one face: the
+            // angle is measured, not reckoned. Counted from 50 ms in: the
+            // estimate takes the gait's word that the pusher landed, and a
+            // landing that times out leaves it up to a millimetre off its
+            // face until it presses on (degrees of error for those ticks).
+            if progress.slip_phase.is_none() {
+                slip_since = None;
+            } else if slip_since.is_none() {
+                slip_since = Some(sim.scene().time_s());
+            }
+            if progress.slip_phase.is_some() && estimate.touching == 3 {
+                let truth = twirl_sim::object_pose::planar_truth(
+                    &sim.scene().bar_pose(),
+                    sim.tracker().rotation() as f32,
+                );
+                let error = estimate.error_against(&truth);
+                if sim.scene().time_s() - slip_since.unwrap_or(f64::MAX) >= 0.05 {
+                    three_down_worst_deg =
+                        three_down_worst_deg.max(error.angle_rad.to_degrees().abs());
+                }
+            }
+        }
+        let s = sim.summary();
+        assert!(s.regrasps.len() >= 3, "{mode:?}: {:?}", s.failure);
+        let e = s
+            .pose_estimate_error
+            .expect("the paper gait keeps an estimate");
+        assert!(e.samples > 1000, "{mode:?}: {e:?}");
+        assert!(
+            three_down_worst_deg < 0.5,
+            "{mode:?}: {three_down_worst_deg}"
+        );
+        // Across the faces: measured each tick from the face separation.
+        assert!(e.across_m.worst < 1.5e-3, "{mode:?}: {e:?}");
+        // The angle over the whole run, the two-finger roll included (where
+        // it is reckoned from the rolling contacts).
+        assert!(e.angle_rad.rms.to_degrees() < 6.0, "{mode:?}: {e:?}");
+        // Along the faces nothing observes the centre: it is reckoned, and
+        // its error is reported, not hidden in the others.
+        assert!(
+            e.along_m.worst.is_finite() && e.along_m.worst > 0.0,
+            "{mode:?}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn the_sweep_gait_keeps_no_estimate() {
+    let config = SimConfig::for_mode(Mode::Planar);
+    let scene = Scene::new(&config).unwrap();
+    let controller = TwirlController::for_gait(
+        &scene,
+        &config,
+        &GaitSettings {
+            kind: twirl_sim::GaitKind::Sweep,
+            ..GaitSettings::default()
+        },
+        1e-3,
+    )
+    .unwrap();
+    let mut sim = Simulation::new(&config, controller, FailureLimits::default()).unwrap();
+    for _ in 0..200 {
+        sim.step();
+    }
+    assert!(sim.controller().progress().object_estimate.is_none());
+    assert!(sim.summary().pose_estimate_error.is_none());
+}
