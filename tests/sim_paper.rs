@@ -90,7 +90,10 @@ fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
         .filter(|r| r.slipped_finger == Some(pusher_of(r.index)))
         .count();
     assert!(2 * pusher_slid >= s.regrasps.len(), "{:?}", s.regrasps);
-    // The bar turns in place: the pivot carries it round the centre estimate.
+    // The bar turns in place: the pivot carries it round the centre
+    // estimate, well inside the hand's reach (where it would be dropped).
+    let reach = Scene::new(&config).unwrap().setup().reach_slack_m();
+    assert!(reach > 0.03 && reach < 0.06, "{reach}");
     assert!(s.max_excursion_m < 0.015, "{}", s.max_excursion_m);
 }
 

@@ -75,7 +75,8 @@ fn json_summary_has_the_issue_keys_with_their_types() {
     let info = twirl(&["info", &out]);
     assert!(info.status.success(), "{info:?}");
     let text = String::from_utf8(info.stdout).unwrap();
-    assert!(text.contains("messages on 8 channels"), "{text}");
+    // Every log's eight and the paper gait's pose estimate.
+    assert!(text.contains("messages on 9 channels"), "{text}");
     let value = s["rotation_deg"].to_string();
     assert!(
         text.lines().any(|l| {
@@ -377,6 +378,6 @@ fn with_tendons_the_log_has_the_tensions() {
     assert!(s["sim_seconds"].as_f64().unwrap() > 0.0, "{s}");
     let info = twirl(&["info", &out]);
     let text = String::from_utf8(info.stdout).unwrap();
-    assert!(text.contains("on 9 channels"), "{text}");
+    assert!(text.contains("on 10 channels"), "{text}");
     assert!(text.contains("/tendons         twirl.Tendons"), "{text}");
 }

@@ -93,7 +93,14 @@ pub struct FailureLimits {
     /// How long fewer than two fingers may touch, s (a finger lands a
     /// little after another lifts).
     pub drop_grace_s: f64,
-    /// Distance of the bar's centre from its start counted as dropped, m.
+    /// Distance of the bar's centre from its start counted as dropped, m;
+    /// 0 (the default): the hand's reach, the farthest the bar can go
+    /// before a finger can no longer follow it
+    /// ([`HandSetup::reach_slack_m`](crate::HandSetup::reach_slack_m)).
+    /// The paper turns the bar about a contact, so its centre swings about
+    /// the pinch width times the turn (20 mm for 60 degrees about a contact
+    /// 20 mm away): a fixed distance short of the reach would name a held
+    /// bar dropped.
     pub drop_distance_m: f32,
     /// Tilt of the long axis counted as yaw, degrees.
     pub yaw_deg: f32,
@@ -126,7 +133,7 @@ impl Default for FailureLimits {
     fn default() -> Self {
         Self {
             drop_grace_s: 0.1,
-            drop_distance_m: 0.015,
+            drop_distance_m: 0.0,
             yaw_deg: 10.0,
             collision_force_n: 0.05,
             wrong_face_deg: 0.0,
@@ -155,9 +162,19 @@ pub struct FailureMonitor {
 
 impl FailureMonitor {
     /// A monitor with `limits`.
-    pub fn new(limits: FailureLimits) -> Self {
+    /// A monitor of `limits` for a hand that can follow the bar
+    /// `reach_m` from its start (used where `drop_distance_m` is 0).
+    pub fn new(limits: FailureLimits, reach_m: f32) -> Self {
+        let drop_distance_m = if limits.drop_distance_m > 0.0 {
+            limits.drop_distance_m
+        } else {
+            reach_m
+        };
         Self {
-            limits,
+            limits: FailureLimits {
+                drop_distance_m,
+                ..limits
+            },
             few_contacts_since: None,
             progress_mark: (0.0, 0.0),
             held_normals: Vec::new(),
@@ -352,10 +369,30 @@ mod tests {
     }
 
     #[test]
+    fn the_drop_distance_is_the_hands_reach_unless_set() {
+        let start = pose(Vector3::zeros(), Rotation3::identity());
+        let tracker = BarTracker::new(&start);
+        let at = |x: f32| pose(Vector3::new(x, 0.0, 0.0), Rotation3::identity());
+        // Derived (0): a bar 20 mm off is still within a 30 mm reach.
+        let mut m = FailureMonitor::new(FailureLimits::default(), 0.03);
+        assert_eq!(m.check(0.0, &at(0.02), &touching(3), &tracker), None);
+        let f = m.check(0.0, &at(0.031), &touching(3), &tracker).unwrap();
+        assert_eq!(f.mode, FailureMode::Dropped);
+        // Set: it wins over the reach.
+        let set = FailureLimits {
+            drop_distance_m: 0.015,
+            ..FailureLimits::default()
+        };
+        let mut m = FailureMonitor::new(set, 0.03);
+        let f = m.check(0.0, &at(0.02), &touching(3), &tracker).unwrap();
+        assert_eq!(f.mode, FailureMode::Dropped);
+    }
+
+    #[test]
     fn each_failure_is_named() {
         let still = pose(Vector3::zeros(), Rotation3::identity());
         let tracker = BarTracker::new(&still);
-        let mut m = FailureMonitor::new(FailureLimits::default());
+        let mut m = FailureMonitor::new(FailureLimits::default(), 0.015);
         assert_eq!(m.check(0.0, &still, &touching(3), &tracker), None);
 
         // Two fingers hold: fine; one finger for longer than the grace: dropped.
@@ -365,7 +402,7 @@ mod tests {
         assert_eq!(f.mode, FailureMode::Dropped);
         assert!(f.to_string().starts_with("dropped at 0.200 s"), "{f}");
 
-        let mut m = FailureMonitor::new(FailureLimits::default());
+        let mut m = FailureMonitor::new(FailureLimits::default(), 0.015);
         let far = pose(Vector3::new(0.02, 0.0, 0.0), Rotation3::identity());
         assert_eq!(
             m.check(0.0, &far, &touching(3), &tracker).unwrap().mode,
@@ -422,7 +459,7 @@ mod tests {
             wrong_face_deg: WRONG_FACE_DEG,
             ..FailureLimits::default()
         };
-        let mut m = FailureMonitor::new(on);
+        let mut m = FailureMonitor::new(on, 0.015);
         let start = pose(Vector3::zeros(), Rotation3::identity());
         let tracker = BarTracker::new(&start);
         assert_eq!(m.check(0.0, &start, &pinch(&turn(0.0)), &tracker), None);
@@ -444,11 +481,11 @@ mod tests {
         assert!(f.detail.starts_with("finger 1 pushes 1.00 N"), "{f}");
         assert!(f.detail.contains("60 degrees off"), "{f}");
         // Off by default.
-        let mut m = FailureMonitor::new(FailureLimits::default());
+        let mut m = FailureMonitor::new(FailureLimits::default(), 0.015);
         m.check(0.0, &start, &pinch(&turn(0.0)), &tracker);
         assert_eq!(m.check(2.0, &turned, &c, &tracker), None);
         // A finger barely touching there is not pushing the bar.
-        let mut m = FailureMonitor::new(on);
+        let mut m = FailureMonitor::new(on, 0.015);
         m.check(0.0, &start, &pinch(&turn(0.0)), &tracker);
         c[1].normal_force = 0.01;
         assert_eq!(m.check(1.0, &turned, &c, &tracker), None);
@@ -459,12 +496,15 @@ mod tests {
     fn jammed_only_when_enabled_and_stuck() {
         let still = pose(Vector3::zeros(), Rotation3::identity());
         let mut tracker = BarTracker::new(&still);
-        let mut m = FailureMonitor::new(FailureLimits::default());
+        let mut m = FailureMonitor::new(FailureLimits::default(), 0.015);
         assert_eq!(m.check(100.0, &still, &touching(3), &tracker), None);
-        let mut m = FailureMonitor::new(FailureLimits {
-            jam_time_s: 1.0,
-            ..FailureLimits::default()
-        });
+        let mut m = FailureMonitor::new(
+            FailureLimits {
+                jam_time_s: 1.0,
+                ..FailureLimits::default()
+            },
+            0.015,
+        );
         // Turning steadily is progress.
         for k in 0..300 {
             let t = k as f64 * 0.01;

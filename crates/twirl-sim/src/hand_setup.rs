@@ -60,6 +60,27 @@ pub struct HandSetup {
     pub faces: [usize; 3],
 }
 
+impl HandSetup {
+    /// How far the bar's centre can move from its start before a finger can
+    /// no longer reach its first contact carried with it, m: over the
+    /// fingers, the least of the chain's full stretch to the contact (its
+    /// three links, the last to the servo's contact, and r_f) less the
+    /// distance from its base to that contact at the start. A bar moved
+    /// farther, the wrong way, is out of that finger's reach: lost.
+    pub fn reach_slack_m(&self) -> f32 {
+        self.geometry
+            .fingers
+            .iter()
+            .zip(&self.contacts)
+            .map(|(finger, contact)| {
+                let stretch: f32 = finger.joints.iter().map(|j| j.link.norm()).sum::<f32>()
+                    + finger.fingertip_radius;
+                stretch - (contact - finger.base_position).norm()
+            })
+            .fold(f32::INFINITY, f32::min)
+    }
+}
+
 /// The nominal pinch: the thumb centred on the bottom face, fingers 2 and 3
 /// at -x and +x of the face opposite, `spacing` apart.
 pub fn nominal_contacts(section: &BarSection, spacing: f32) -> [ContactPlacement; 3] {

@@ -252,11 +252,12 @@ impl<C: HandController> Simulation<C> {
         let period_steps = ((period / config.physics.dt_s).round() as u64).max(1);
         let tracker = BarTracker::new(&scene.bar_pose());
         let start_twist_rad = crate::bar_truth::twist_about_z(&scene.bar_pose());
+        let reach_m = scene.setup().reach_slack_m();
         Ok(Self {
             scene,
             controller,
             tracker,
-            monitor: FailureMonitor::new(limits),
+            monitor: FailureMonitor::new(limits, reach_m),
             period_steps,
             open: Open::new(0, 0.0, 0.0),
             records: Vec::new(),

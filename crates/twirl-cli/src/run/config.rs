@@ -235,7 +235,8 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "failure.drop_distance_m",
-        "dropped: distance of the bar's centre from its start, m.",
+        "dropped: distance of the bar's centre from its start, m; 0: the hand's reach (how far \
+         the bar can go before a finger can no longer follow it).",
     ),
     (
         "failure.yaw_deg",
