@@ -44,6 +44,9 @@ pub struct PaperConfig {
     /// P and Q's pinch toward each other while two fingers hold, N.
     pub pinch_force_n: f32,
     /// F1r: the pusher's force toward the fixed finger in the slip, N.
+    /// Lower pushes slide the pusher in more slips and turn the bar more
+    /// by slip, at the cost of regrasps before a failure (README, "What
+    /// moves the bar"): 1.1 keeps the pusher sliding in most slips.
     pub push_force_n: f32,
     /// F3r: the disturbance finger's force toward the fixed finger, N.
     pub disturbance_radial_n: f32,
@@ -91,6 +94,11 @@ pub struct PaperConfig {
     /// face's normal, toward the side behind, rad.
     pub landing_tilt_rad: f32,
     /// Distal-link hold stiffness for a finger with a spare wrist, N m/rad.
+    /// A contact creeps along its face by r_f times its fingertip's turn
+    /// relative to the bar, so the pattern's place along the faces lasts
+    /// only as long as each fingertip turns as planned: 0.2 holds it (a
+    /// third as long at 0.05; 0.5 unstable), as the README's "What moves
+    /// the bar" measures.
     pub wrist_stiffness_nm_per_rad: f32,
     /// Its damping, N m s/rad.
     pub wrist_damping_nms_per_rad: f32,
