@@ -4,19 +4,11 @@
 
 use twirl_sim::{
     FailureLimits, GaitSettings, Mode, RegraspRecord, Scene, SimConfig, Simulation, Summary,
-    TwirlController, WRONG_FACE_DEG, paper_contacts, paper_leans,
+    TwirlController, WRONG_FACE_DEG,
 };
 
-/// The scene `twirl sim` builds for the paper gait in `mode`.
-fn paper_scene(mode: Mode) -> SimConfig {
-    let mut config = SimConfig::for_mode(mode);
-    let settings = GaitSettings::default();
-    let section = config.validate_fields().unwrap();
-    config.hand.contacts =
-        Some(paper_contacts(&section, config.hand.fingertip_radius_m, &settings.paper).unwrap());
-    config.hand.distal_lean_deg = Some(paper_leans(&settings.paper));
-    config
-}
+mod support;
+use support::paper_scene;
 
 fn twirl(config: &SimConfig, seconds: f64, regrasps: usize) -> Summary {
     twirl_within(config, seconds, regrasps, 0.0)

@@ -6,18 +6,11 @@
 
 use twirl_sim::{
     FailureLimits, GaitSettings, HandController, Mode, Scene, SimConfig, Simulation,
-    TwirlController, WRONG_FACE_DEG, paper_contacts, paper_leans,
+    TwirlController, WRONG_FACE_DEG,
 };
 
-fn paper_scene(mode: Mode) -> SimConfig {
-    let mut config = SimConfig::for_mode(mode);
-    let settings = GaitSettings::default();
-    let section = config.validate_fields().unwrap();
-    config.hand.contacts =
-        Some(paper_contacts(&section, config.hand.fingertip_radius_m, &settings.paper).unwrap());
-    config.hand.distal_lean_deg = Some(paper_leans(&settings.paper));
-    config
-}
+mod support;
+use support::paper_scene;
 
 fn simulation(config: &SimConfig) -> Simulation<TwirlController> {
     let scene = Scene::new(config).unwrap();

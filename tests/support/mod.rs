@@ -71,3 +71,17 @@ pub fn assert_planar_target(s: &Summary) {
     let per_rev = s.translation_per_revolution_m.unwrap();
     assert!(per_rev < 1e-3, "{} mm per revolution", per_rev * 1e3);
 }
+
+/// The scene `twirl sim` builds for the paper gait in `mode`: the
+/// pattern's first contacts and distal leans.
+pub fn paper_scene(mode: Mode) -> SimConfig {
+    let mut config = SimConfig::for_mode(mode);
+    let settings = twirl_sim::GaitSettings::default();
+    let section = config.validate_fields().unwrap();
+    config.hand.contacts = Some(
+        twirl_sim::paper_contacts(&section, config.hand.fingertip_radius_m, &settings.paper)
+            .unwrap(),
+    );
+    config.hand.distal_lean_deg = Some(twirl_sim::paper_leans(&settings.paper));
+    config
+}
