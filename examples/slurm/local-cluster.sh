@@ -59,10 +59,15 @@ CONF
   pidof_file "$RUN/slurmctld.pid" >/dev/null || slurmctld
   pidof_file "$RUN/slurmd.pid" >/dev/null || slurmd
   for _ in $(seq 1 60); do
-    if [ "$(sinfo -h -o %T 2>/dev/null)" = idle ]; then
-      echo "one-node Slurm cluster up: $(sinfo -h -o '%P %D %c %T')"
-      return 0
-    fi
+    case "$(sinfo -h -o %T 2>/dev/null)" in
+      idle)
+        echo "one-node Slurm cluster up: $(sinfo -h -o '%P %D %c %T')"
+        return 0
+        ;;
+      # A node drained or down in the saved state (a daemon killed mid-run, a
+      # full disk) stays so across restarts: this cluster is ours, resume it.
+      drain* | down*) scontrol update nodename="$host" state=resume >/dev/null 2>&1 || true ;;
+    esac
     sleep 0.5
   done
   sinfo >&2 || true
