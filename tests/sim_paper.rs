@@ -2,13 +2,10 @@
 //! turned by the roll about the next higher finger and by the pusher's
 //! slip, with the hand started in the gait's pattern (as `twirl sim` does).
 
-use twirl_sim::{
-    FailureLimits, GaitSettings, Mode, RegraspRecord, Scene, SimConfig, Simulation, Summary,
-    TwirlController, WRONG_FACE_DEG,
-};
+use twirl_sim::{Mode, RegraspRecord, Scene, SimConfig, Summary};
 
 mod support;
-use support::paper_scene;
+use support::{paper_scene, paper_simulation};
 
 fn twirl(config: &SimConfig, seconds: f64, regrasps: usize) -> Summary {
     twirl_within(config, seconds, regrasps, 0.0)
@@ -22,17 +19,7 @@ fn twirl_within(
     regrasps: usize,
     finger_collision_n: f32,
 ) -> Summary {
-    let scene = Scene::new(config).unwrap();
-    let controller =
-        TwirlController::for_gait(&scene, config, &GaitSettings::default(), 1e-3).unwrap();
-    let limits = FailureLimits {
-        jam_time_s: 3.0,
-        wrong_face_deg: WRONG_FACE_DEG,
-        finger_collision_n,
-        ..FailureLimits::default()
-    };
-    let mut sim = Simulation::new(config, controller, limits).unwrap();
-    sim.run(seconds, regrasps)
+    paper_simulation(config, finger_collision_n).run(seconds, regrasps)
 }
 
 /// The pusher of regrasp `index` (1 for the first): the roles start at

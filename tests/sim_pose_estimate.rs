@@ -6,29 +6,17 @@
 
 use twirl_sim::{
     FailureLimits, GaitSettings, HandController, Mode, Scene, SimConfig, Simulation,
-    TwirlController, WRONG_FACE_DEG,
+    TwirlController,
 };
 
 mod support;
-use support::paper_scene;
-
-fn simulation(config: &SimConfig) -> Simulation<TwirlController> {
-    let scene = Scene::new(config).unwrap();
-    let controller =
-        TwirlController::for_gait(&scene, config, &GaitSettings::default(), 1e-3).unwrap();
-    let limits = FailureLimits {
-        jam_time_s: 3.0,
-        wrong_face_deg: WRONG_FACE_DEG,
-        ..FailureLimits::default()
-    };
-    Simulation::new(config, controller, limits).unwrap()
-}
+use support::{paper_scene, paper_simulation};
 
 #[test]
 fn the_estimate_follows_the_bar_where_the_fingertips_see_it() {
     for mode in [Mode::Planar, Mode::ThreeD] {
         let config = paper_scene(mode);
-        let mut sim = simulation(&config);
+        let mut sim = paper_simulation(&config, 0.0);
         let mut three_down_worst_deg: f32 = 0.0;
         let mut slip_since: Option<f64> = None;
         while sim.failure().is_none() && sim.regrasps().len() < 3 && sim.scene().time_s() < 6.0 {

@@ -83,7 +83,7 @@ fn read_case<'a>(
             velocity: Vector3::new(o[3], o[4], o[5]),
         })
     };
-    let mut setpoints = [FingerSetpoint::new(Origin::ObjectCentre, idle()); 3];
+    let mut setpoints = [FingerSetpoint::new(Origin::ObjectCentre, SphericalSetpoint::IDLE); 3];
     for (i, slot) in setpoints.iter_mut().enumerate() {
         let (n, line) = next().ok_or(bad(n))?;
         *slot = finger(line, i).ok_or(bad(n))?;
@@ -99,17 +99,6 @@ fn read_case<'a>(
         input,
         setpoints,
     })
-}
-
-fn idle() -> SphericalSetpoint {
-    SphericalSetpoint {
-        r_o: 0.0,
-        theta_o: 0.0,
-        phi_o: 0.0,
-        bias: Vector3::zeros(),
-        stiffness: Vector3::zeros(),
-        damping: 0.0,
-    }
 }
 
 /// `N` numbers after the word `name`, and nothing else.

@@ -85,3 +85,22 @@ pub fn paper_scene(mode: Mode) -> SimConfig {
     config.hand.distal_lean_deg = Some(twirl_sim::paper_leans(&settings.paper));
     config
 }
+
+/// The default gait's controller on `config`'s scene, in a simulation that
+/// ends on the command line's failures (jam, wrong face) and on fingers
+/// pressing on each other above `finger_collision_n` (0: never).
+pub fn paper_simulation(
+    config: &SimConfig,
+    finger_collision_n: f32,
+) -> twirl_sim::Simulation<twirl_sim::TwirlController> {
+    let scene = twirl_sim::Scene::new(config).unwrap();
+    let gait = twirl_sim::GaitSettings::default();
+    let controller = twirl_sim::TwirlController::for_gait(&scene, config, &gait, 1e-3).unwrap();
+    let limits = twirl_sim::FailureLimits {
+        jam_time_s: 3.0,
+        wrong_face_deg: twirl_sim::WRONG_FACE_DEG,
+        finger_collision_n,
+        ..twirl_sim::FailureLimits::default()
+    };
+    twirl_sim::Simulation::new(config, controller, limits).unwrap()
+}

@@ -316,7 +316,8 @@ impl<C: HandController> Simulation<C> {
         if self.scene.steps().is_multiple_of(self.period_steps) {
             match self.controller.update(time, &self.scene.joint_sensors()) {
                 Ok(tau) if tau.iter().flatten().all(|t| t.is_finite()) => {
-                    self.scene.set_joint_torques(&tau)
+                    self.scene.set_joint_torques(&tau);
+                    self.score_estimate();
                 }
                 Ok(_) => {
                     return self
@@ -349,19 +350,22 @@ impl<C: HandController> Simulation<C> {
         });
     }
 
-    fn record(&mut self, contacts: &[FingerContact; 3]) {
-        let progress = self.controller.progress();
-        let rotation = self.tracker.rotation();
-        let time = self.scene.time_s();
-        if let Some(estimate) = &progress.object_estimate {
-            let truth = planar_truth(
-                &self.scene.bar_pose(),
-                self.start_twist_rad + rotation as f32,
-            );
+    /// Once a controller tick: its pose estimate, made from the joint
+    /// sensors of this instant, against the bar's pose now.
+    fn score_estimate(&mut self) {
+        if let Some(estimate) = &self.controller.progress().object_estimate {
+            let rotation = self.start_twist_rad + self.tracker.rotation() as f32;
+            let truth = planar_truth(&self.scene.bar_pose(), rotation);
             self.pose_errors
                 .get_or_insert_with(PoseErrorTracker::default)
                 .add(&estimate.error_against(&truth));
         }
+    }
+
+    fn record(&mut self, contacts: &[FingerContact; 3]) {
+        let progress = self.controller.progress();
+        let rotation = self.tracker.rotation();
+        let time = self.scene.time_s();
         if progress.regrasp != self.open.index {
             if self.open.index > 0 {
                 self.close(time, rotation, contacts);

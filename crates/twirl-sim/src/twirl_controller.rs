@@ -24,7 +24,7 @@
 use nalgebra::Vector3;
 use twirl_core::angle::wrap_angle;
 use twirl_servo::force_servo::{
-    DistalHold, ForceServo, HandInput, HandOutput, HandPose, ServoConfig,
+    DistalHold, FingerSetpoint, ForceServo, HandInput, HandOutput, HandPose, ServoConfig,
 };
 use twirl_servo::gait::{
     Gait, GaitConfig, GaitStatus, PaperConfig, PaperGait, Phase, Roles, Senses, StaticsLabels,
@@ -279,47 +279,15 @@ impl TwirlController {
         self.paper.as_ref()
     }
 
-    /// The gait's status after the last tick.
-    pub fn status(&self) -> &GaitStatus {
-        &self.status
-    }
-}
-
-impl HandController for TwirlController {
-    fn period_s(&self) -> f32 {
-        self.period_s
-    }
-
-    fn update(&mut self, _time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
-        let input = HandInput::new(sensors.angles, sensors.velocities);
-        let pose = self.servo.sense(&input).map_err(|e| format!("{e:?}"))?;
-        let senses = Senses::from_pose(&pose);
-        if let Some(paper) = &mut self.paper {
-            let mut setpoints = paper
-                .update(self.period_s, &senses)
-                .map_err(|e| format!("{e:?}"))?;
-            if self.wrist.is_none() {
-                for s in &mut setpoints {
-                    s.distal = None;
-                }
-            }
-            if let Some(along_bar) = &self.line_contacts {
-                hold_line_contacts(&mut setpoints, along_bar, LineContactGains::default());
-            }
-            let out = self
-                .servo
-                .forces(&pose, None, &setpoints)
-                .map_err(|e| format!("{e:?}"))?;
-            self.last_output = Some(out);
-            self.status = paper.gait_status();
-            if let Some(tracking) = &mut self.pose {
-                tracking.update(paper, &pose);
-            }
-            return Ok(out.torques().map(Into::into));
-        }
+    /// The sweep gait's set points this tick, with its wrist rule.
+    fn sweep_setpoints(
+        &mut self,
+        pose: &HandPose,
+        senses: &Senses,
+    ) -> Result<[FingerSetpoint; 3], String> {
         let mut setpoints = self
             .gait
-            .update(self.period_s, &senses)
+            .update(self.period_s, senses)
             .map_err(|e| format!("{e:?}"))?;
         self.status = self.gait.status();
         if let Some(w) = self.wrist {
@@ -342,6 +310,39 @@ impl HandController for TwirlController {
                 });
             }
         }
+        Ok(setpoints)
+    }
+
+    /// The gait's status after the last tick.
+    pub fn status(&self) -> &GaitStatus {
+        &self.status
+    }
+}
+
+impl HandController for TwirlController {
+    fn period_s(&self) -> f32 {
+        self.period_s
+    }
+
+    fn update(&mut self, _time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+        let input = HandInput::new(sensors.angles, sensors.velocities);
+        let pose = self.servo.sense(&input).map_err(|e| format!("{e:?}"))?;
+        let senses = Senses::from_pose(&pose);
+        let mut setpoints = match &mut self.paper {
+            Some(paper) => {
+                let mut setpoints = paper
+                    .update(self.period_s, &senses)
+                    .map_err(|e| format!("{e:?}"))?;
+                if self.wrist.is_none() {
+                    for s in &mut setpoints {
+                        s.distal = None;
+                    }
+                }
+                self.status = paper.gait_status();
+                setpoints
+            }
+            None => self.sweep_setpoints(&pose, &senses)?,
+        };
         if let Some(along_bar) = &self.line_contacts {
             hold_line_contacts(&mut setpoints, along_bar, LineContactGains::default());
         }
@@ -350,6 +351,9 @@ impl HandController for TwirlController {
             .forces(&pose, None, &setpoints)
             .map_err(|e| format!("{e:?}"))?;
         self.last_output = Some(out);
+        if let (Some(paper), Some(tracking)) = (&self.paper, &mut self.pose) {
+            tracking.update(paper, &pose);
+        }
         Ok(out.torques().map(Into::into))
     }
 

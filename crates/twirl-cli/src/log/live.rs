@@ -74,7 +74,7 @@ impl LiveView {
             server: Some(server),
             addr: bound,
             channels,
-            optional: [None, None],
+            optional: Default::default(),
         })
     }
 

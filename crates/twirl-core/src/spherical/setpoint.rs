@@ -30,6 +30,17 @@ pub struct SphericalSetpoint {
 }
 
 impl SphericalSetpoint {
+    /// The set point that asks for nothing: no bias, no stiffness, no
+    /// damping (a placeholder, or a finger left limp).
+    pub const IDLE: Self = Self {
+        r_o: 0.0,
+        theta_o: 0.0,
+        phi_o: 0.0,
+        bias: Vector3::new(0.0, 0.0, 0.0),
+        stiffness: Vector3::new(0.0, 0.0, 0.0),
+        damping: 0.0,
+    };
+
     /// Checks every field is finite, the distance and gains are >= 0 and
     /// `phi_o` lies in [0, pi].
     ///

@@ -5,7 +5,7 @@ use core::f32::consts::{FRAC_PI_3, PI};
 use nalgebra::Rotation3;
 use twirl_core::finite::{NotFinite, check_entries};
 
-use super::error::GaitError;
+use super::error::{GaitError, refuse_config_if};
 use super::roles::{FixedFinger, Roles};
 
 /// sqrt 3: a hexagon's circumradius is its across-flats size over this.
@@ -195,9 +195,7 @@ impl GaitConfig {
             ("sweep_max_time_s", self.sweep_max_time_s),
         ];
         for (field, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(GaitError::Config { field, value });
-            }
+            refuse_config_if(!(value.is_finite() && value > 0.0), field, value)?;
         }
         let non_negative = [
             ("fingertip_radius_m", self.fingertip_radius_m),
@@ -220,40 +218,33 @@ impl GaitConfig {
             ("settle_speed_m_per_s", self.settle_speed_m_per_s),
         ];
         for (field, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(GaitError::Config { field, value });
-            }
+            refuse_config_if(!(value.is_finite() && value >= 0.0), field, value)?;
         }
-        if !self.land_disturbance_n.is_finite() {
-            return Err(GaitError::Config {
-                field: "land_disturbance_n",
-                value: self.land_disturbance_n,
-            });
-        }
-        if self.regrasp_angle_rad >= PI {
-            return Err(GaitError::Config {
-                field: "regrasp_angle_rad",
-                value: self.regrasp_angle_rad,
-            });
-        }
-        if self.travel_rise_fraction > 0.5 {
-            return Err(GaitError::Config {
-                field: "travel_rise_fraction",
-                value: self.travel_rise_fraction,
-            });
-        }
-        if self.land_min_time_s > self.land_max_time_s {
-            return Err(GaitError::Config {
-                field: "land_min_time_s",
-                value: self.land_min_time_s,
-            });
-        }
-        if !self.first_roles.is_permutation() {
-            return Err(GaitError::Config {
-                field: "first_roles.h",
-                value: self.first_roles.h as f32,
-            });
-        }
+        refuse_config_if(
+            !self.land_disturbance_n.is_finite(),
+            "land_disturbance_n",
+            self.land_disturbance_n,
+        )?;
+        refuse_config_if(
+            self.regrasp_angle_rad >= PI,
+            "regrasp_angle_rad",
+            self.regrasp_angle_rad,
+        )?;
+        refuse_config_if(
+            self.travel_rise_fraction > 0.5,
+            "travel_rise_fraction",
+            self.travel_rise_fraction,
+        )?;
+        refuse_config_if(
+            self.land_min_time_s > self.land_max_time_s,
+            "land_min_time_s",
+            self.land_min_time_s,
+        )?;
+        refuse_config_if(
+            !self.first_roles.is_permutation(),
+            "first_roles.h",
+            self.first_roles.h as f32,
+        )?;
         check_entries("orientation", self.orientation.matrix().iter())
             .map_err(|NotFinite { field, value }| GaitError::Config { field, value })
     }

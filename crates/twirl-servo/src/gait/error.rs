@@ -37,6 +37,19 @@ pub enum GaitError {
     },
 }
 
+/// The configuration error naming `field` and its `value` when `refused`.
+pub(super) fn refuse_config_if(
+    refused: bool,
+    field: &'static str,
+    value: f32,
+) -> Result<(), GaitError> {
+    if refused {
+        Err(GaitError::Config { field, value })
+    } else {
+        Ok(())
+    }
+}
+
 impl fmt::Display for GaitError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {

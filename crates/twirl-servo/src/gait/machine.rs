@@ -201,13 +201,7 @@ impl Gait {
     }
 
     fn tick(&mut self, dt_s: f32, senses: &Senses) -> Result<[FingerSetpoint; 3], GaitError> {
-        if !(dt_s.is_finite() && dt_s >= 0.0) {
-            return Err(GaitError::Senses {
-                field: "dt_s",
-                value: dt_s,
-            });
-        }
-        senses.validate()?;
+        senses.validate_tick(dt_s)?;
         self.phase_time += dt_s;
         for t in &mut self.plan_time {
             *t += dt_s;

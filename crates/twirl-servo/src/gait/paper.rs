@@ -283,13 +283,7 @@ impl PaperGait {
     }
 
     fn tick(&mut self, dt_s: f32, senses: &Senses) -> Result<[FingerSetpoint; 3], GaitError> {
-        if !(dt_s.is_finite() && dt_s >= 0.0) {
-            return Err(GaitError::Senses {
-                field: "dt_s",
-                value: dt_s,
-            });
-        }
-        senses.validate()?;
+        senses.validate_tick(dt_s)?;
         self.phase_time += dt_s;
         for b in self.blends.iter_mut().flatten() {
             b.elapsed += dt_s;
@@ -300,7 +294,8 @@ impl PaperGait {
         let commands = self.commands(senses)?;
         let distal = self.distal_angles(senses);
         let o = self.config.orientation;
-        let mut out = [FingerSetpoint::new(Origin::World(Vector3::zeros()), idle()); 3];
+        let mut out =
+            [FingerSetpoint::new(Origin::World(Vector3::zeros()), SphericalSetpoint::IDLE); 3];
         for f in 0..3 {
             let c = &commands[f];
             let coords = coords_of(&c.target, &c.origin_at, &o, "set point on its origin")?;
@@ -879,14 +874,3 @@ impl PaperGait {
 /// going round and starts coming in, as fractions of the travel.
 const TRAVEL_OUT: f32 = 0.2;
 const TRAVEL_IN: f32 = 0.75;
-
-fn idle() -> SphericalSetpoint {
-    SphericalSetpoint {
-        r_o: 0.0,
-        theta_o: 0.0,
-        phi_o: 0.0,
-        bias: Vector3::zeros(),
-        stiffness: Vector3::zeros(),
-        damping: 0.0,
-    }
-}

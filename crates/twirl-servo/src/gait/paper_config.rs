@@ -11,7 +11,7 @@ use nalgebra::Rotation3;
 use twirl_core::finite::{NotFinite, check_entries};
 
 use super::config::TwirlDirection;
-use super::error::GaitError;
+use super::error::{GaitError, refuse_config_if};
 use super::roles::Roles;
 
 /// The paper gait's configuration. Distances m, forces N, stiffness N/m,
@@ -232,9 +232,7 @@ impl PaperConfig {
             ("slip_stop_rate_rad_per_s", self.slip_stop_rate_rad_per_s),
         ];
         for (field, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(GaitError::Config { field, value });
-            }
+            refuse_config_if(!(value.is_finite() && value > 0.0), field, value)?;
         }
         let non_negative = [
             ("fingertip_radius_m", self.fingertip_radius_m),
@@ -269,9 +267,7 @@ impl PaperConfig {
             ("pivot_follow_band", self.pivot_follow_band),
         ];
         for (field, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(GaitError::Config { field, value });
-            }
+            refuse_config_if(!(value.is_finite() && value >= 0.0), field, value)?;
         }
         for (field, value) in [
             ("pivot_offset_m", self.pivot_offset_m),
@@ -280,46 +276,38 @@ impl PaperConfig {
             ("roller_follow_min", self.roller_follow_min),
             ("roller_end_ahead_m", self.roller_end_ahead_m),
         ] {
-            if !value.is_finite() {
-                return Err(GaitError::Config { field, value });
-            }
+            refuse_config_if(!value.is_finite(), field, value)?;
         }
-        if self.roller_follow_min > self.roller_follow {
-            return Err(GaitError::Config {
-                field: "roller_follow_min",
-                value: self.roller_follow_min,
-            });
-        }
-        if !(0.0..=1.0).contains(&self.recentre) {
-            return Err(GaitError::Config {
-                field: "recentre",
-                value: self.recentre,
-            });
-        }
-        if self.regrasp_angle_rad >= core::f32::consts::PI {
-            return Err(GaitError::Config {
-                field: "regrasp_angle_rad",
-                value: self.regrasp_angle_rad,
-            });
-        }
-        if self.expected_slip_rad >= self.regrasp_angle_rad {
-            return Err(GaitError::Config {
-                field: "expected_slip_rad",
-                value: self.expected_slip_rad,
-            });
-        }
-        if self.land_min_time_s > self.land_max_time_s {
-            return Err(GaitError::Config {
-                field: "land_min_time_s",
-                value: self.land_min_time_s,
-            });
-        }
-        if !self.first_roles.is_permutation() {
-            return Err(GaitError::Config {
-                field: "first_roles.h",
-                value: self.first_roles.h as f32,
-            });
-        }
+        refuse_config_if(
+            self.roller_follow_min > self.roller_follow,
+            "roller_follow_min",
+            self.roller_follow_min,
+        )?;
+        refuse_config_if(
+            !(0.0..=1.0).contains(&self.recentre),
+            "recentre",
+            self.recentre,
+        )?;
+        refuse_config_if(
+            self.regrasp_angle_rad >= core::f32::consts::PI,
+            "regrasp_angle_rad",
+            self.regrasp_angle_rad,
+        )?;
+        refuse_config_if(
+            self.expected_slip_rad >= self.regrasp_angle_rad,
+            "expected_slip_rad",
+            self.expected_slip_rad,
+        )?;
+        refuse_config_if(
+            self.land_min_time_s > self.land_max_time_s,
+            "land_min_time_s",
+            self.land_min_time_s,
+        )?;
+        refuse_config_if(
+            !self.first_roles.is_permutation(),
+            "first_roles.h",
+            self.first_roles.h as f32,
+        )?;
         check_entries("orientation", self.orientation.matrix().iter())
             .map_err(|NotFinite { field, value }| GaitError::Config { field, value })
     }

@@ -78,4 +78,16 @@ impl Senses {
         }
         Ok(())
     }
+
+    /// [`Senses::validate`] for a tick `dt_s` after the last, which must be
+    /// finite and not negative.
+    pub(super) fn validate_tick(&self, dt_s: f32) -> Result<(), GaitError> {
+        if !(dt_s.is_finite() && dt_s >= 0.0) {
+            return Err(GaitError::Senses {
+                field: "dt_s",
+                value: dt_s,
+            });
+        }
+        self.validate()
+    }
 }
