@@ -28,6 +28,9 @@ for (const file of logPaths()) {
     if (name === "tendons.mcap") {
       expected.set("/tendons", "twirl.Tendons");
     }
+    if (name === "tactile.mcap") {
+      expected.set("/tactile", "twirl.Tactile");
+    }
     assert.deepEqual(
       new Map([...log.channels].map(([topic, c]) => [topic, c.schema.name])),
       expected,

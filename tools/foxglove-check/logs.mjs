@@ -9,8 +9,9 @@ import path from "node:path";
 import { McapIndexedReader } from "@mcap/core";
 import { loadDecompressHandlers, protobufFromBinaryDescriptor } from "@mcap/support";
 
-// The logs to read: planar.mcap, 3d.mcap and tendons.mcap in $TWIRL_LOGS (run.sh makes them).
-export const LOG_NAMES = ["planar.mcap", "3d.mcap", "tendons.mcap"];
+// The logs to read: planar.mcap, 3d.mcap, tendons.mcap and tactile.mcap in $TWIRL_LOGS
+// (run.sh makes them).
+export const LOG_NAMES = ["planar.mcap", "3d.mcap", "tendons.mcap", "tactile.mcap"];
 
 export function logPaths() {
   const dir = process.env.TWIRL_LOGS;

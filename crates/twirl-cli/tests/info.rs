@@ -31,7 +31,7 @@ fn info_lists_channels_counts_duration_and_summary() {
     assert!(out.status.success(), "{out:?}");
     let stdout = String::from_utf8(out.stdout).unwrap();
     assert!(
-        stdout.contains("2.500 s simulated, 450 messages on 9 channels"),
+        stdout.contains("2.500 s simulated, 500 messages on 10 channels"),
         "{stdout}"
     );
     for line in [

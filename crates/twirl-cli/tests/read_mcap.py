@@ -43,7 +43,11 @@ EXPECTED_SCHEMAS = {
     "/gait": "twirl.Gait",
     "/servo": "twirl.ServoTiming",
 }
-OPTIONAL_SCHEMAS = {"/tendons": "twirl.Tendons", "/bar/estimate": "foxglove.PoseInFrame"}
+OPTIONAL_SCHEMAS = {
+    "/tendons": "twirl.Tendons",
+    "/bar/estimate": "foxglove.PoseInFrame",
+    "/tactile": "twirl.Tactile",
+}
 
 MAGIC_LENGTH = 8
 # Footer record: opcode (1), length (8), summary_start (8), summary_offset_start (8),

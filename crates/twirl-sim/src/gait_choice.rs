@@ -98,6 +98,44 @@ pub struct GaitSettings {
     pub kind: GaitKind,
     /// The paper gait's settings (unused by the sweep).
     pub paper: PaperSettings,
+    /// What the controller does with the fingertips' tactile reports
+    /// (unused without `hand.tactile`).
+    pub tactile: TactileUses,
+}
+
+/// The `[gait.tactile]` table: each use of the tactile reports, on or off.
+/// Every use reads only the sensor model's reports (`hand.tactile`), never
+/// the simulator's contacts; the README's tactile section measures each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TactileUses {
+    /// The servo applies each finger's force at its sensed contact (eq
+    /// 20 with eq 22's J' there, the error of eqs 21-22 removed) instead
+    /// of at the assumed one. Off by default: measured in the README's
+    /// tactile section, the paper gait, whose forces were chosen with the
+    /// assumed contact, twirls fewer regrasps with it.
+    pub servo_contact: bool,
+    /// The paper gait ends a landing when the landing finger feels the
+    /// bar (twirl-servo's `PaperConfig::land_on_touch`). Off by default:
+    /// measured, it waits out most landings (the fingertip hovers just off
+    /// the face until the slip's push).
+    pub land_on_touch: bool,
+    /// The pose estimate anchors a landing finger to its face only once
+    /// its sensor feels the bar, instead of when the gait's slip begins.
+    /// On by default: the estimate then never takes a hovering fingertip
+    /// for a contact, and the twirl is unchanged (the gait does not read
+    /// the estimate).
+    pub estimate_on_touch: bool,
+}
+
+impl Default for TactileUses {
+    fn default() -> Self {
+        Self {
+            servo_contact: false,
+            land_on_touch: false,
+            estimate_on_touch: true,
+        }
+    }
 }
 
 /// The initial distal-link leans, degrees counter-clockwise (see

@@ -35,7 +35,7 @@ pub use config_error::ConfigError;
 pub use contact_truth::FingerContact;
 pub use failure::{Failure, FailureLimits, FailureMode, FailureMonitor, WRONG_FACE_DEG};
 pub use gait_choice::{
-    GaitKind, GaitSettings, PaperSettings, paper_config, paper_contacts, paper_leans,
+    GaitKind, GaitSettings, PaperSettings, TactileUses, paper_config, paper_contacts, paper_leans,
 };
 pub use hand_setup::{Elbow, HandSetup};
 pub use hold::{PinchGains, PinchHold};

@@ -224,6 +224,7 @@ impl Scene {
             angles,
             velocities,
             tendon_tensions_n: None,
+            tactile: None,
         }
     }
 

@@ -1,6 +1,7 @@
 //! What the controller may read: the hand's own sensors, as on the
-//! Stanford/JPL hand: joint angles and velocities, and tendon tensions
-//! when the tendon model is on. Never the bar's pose.
+//! Stanford/JPL hand: joint angles and velocities, tendon tensions when
+//! the tendon model is on, and the fingertips' tactile reports when
+//! `hand.tactile` is given. Never the bar's pose.
 //!
 //! The joint sensors are exact unless `hand.joint_sensors` is given
 //! ([`JointSensorConfig`]): then each reading is the true value plus a
@@ -27,6 +28,11 @@ pub struct JointSensors {
     /// the real hand's tension sensors.
     #[serde(default)]
     pub tendon_tensions_n: Option<[[f32; 4]; 3]>,
+    /// The fingertips' tactile sensors' last report, when the hand has
+    /// them (`hand.tactile`): where each fingertip is touched, never the
+    /// bar's pose ([`crate::tactile`]).
+    #[serde(skip)]
+    pub tactile: Option<crate::tactile::TactileReport>,
 }
 
 /// The joint sensors' errors (`hand.joint_sensors`; absent: exact

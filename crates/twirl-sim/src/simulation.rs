@@ -1,8 +1,9 @@
 //! The closed loop: a controller at its own rate, physics at the fixed
 //! step, and the ground-truth record of what the bar did.
 //!
-//! The controller ([`HandController`]) sees only [`JointSensors`] and its
-//! own clock; with `hand.tendons` on, its torques reach the joints through
+//! The controller ([`HandController`]) sees only [`JointSensors`] (with
+//! the fingertips' tactile reports when `hand.tactile` is given, sampled at
+//! its ticks) and its own clock; with `hand.tendons` on, its torques reach the joints through
 //! the tendon model ([`Tendons`], a pass-through when off). It reports
 //! where it is in its gait ([`Progress`]) so that the record can be cut per
 //! regrasp. Everything in [`RegraspRecord`] and
@@ -33,6 +34,7 @@ use crate::failure::{Failure, FailureLimits, FailureMonitor};
 use crate::object_pose::{PoseErrorSummary, PoseErrorTracker, planar_truth};
 use crate::scene::Scene;
 use crate::sensors::JointSensors;
+use crate::tactile::{TactileReport, TactileSensor};
 use crate::tendon_drive::Tendons;
 
 /// Slide below which no finger counts as having slipped in a phase, m.
@@ -230,6 +232,9 @@ pub struct Simulation<C> {
     /// from face 0 at the bottom, the tracker's from the start).
     start_twist_rad: f32,
     pose_errors: Option<PoseErrorTracker>,
+    /// The fingertips' tactile sensors (`hand.tactile`), sampled at the
+    /// controller's ticks.
+    tactile: Option<TactileSensor>,
 }
 
 impl<C: HandController> Simulation<C> {
@@ -253,6 +258,12 @@ impl<C: HandController> Simulation<C> {
         let tracker = BarTracker::new(&scene.bar_pose());
         let start_twist_rad = crate::bar_truth::twist_about_z(&scene.bar_pose());
         let reach_m = scene.setup().reach_slack_m();
+        let tactile = config
+            .hand
+            .tactile
+            .as_ref()
+            .map(|t| TactileSensor::new(t, config.seed))
+            .transpose()?;
         Ok(Self {
             scene,
             controller,
@@ -266,6 +277,7 @@ impl<C: HandController> Simulation<C> {
             max_excursion_m: 0.0,
             start_twist_rad,
             pose_errors: None,
+            tactile,
         })
     }
 
@@ -294,6 +306,11 @@ impl<C: HandController> Simulation<C> {
         self.failure.as_ref()
     }
 
+    /// The tactile sensors' last report, when the hand has them.
+    pub fn tactile_report(&self) -> Option<&TactileReport> {
+        self.tactile.as_ref().map(TactileSensor::report)
+    }
+
     /// Completed regrasps.
     pub fn regrasps(&self) -> &[RegraspRecord] {
         &self.records
@@ -314,7 +331,12 @@ impl<C: HandController> Simulation<C> {
     fn step_timed(&mut self) {
         let time = self.scene.time_s();
         if self.scene.steps().is_multiple_of(self.period_steps) {
-            match self.controller.update(time, &self.scene.joint_sensors()) {
+            let mut sensors = self.scene.joint_sensors();
+            if let Some(tactile) = &mut self.tactile {
+                let (contacts, frames) = self.scene.tactile_inputs();
+                sensors.tactile = Some(*tactile.sample(time, &contacts, &frames));
+            }
+            match self.controller.update(time, &sensors) {
                 Ok(tau) if tau.iter().flatten().all(|t| t.is_finite()) => {
                     self.scene.set_joint_torques(&tau);
                     self.score_estimate();

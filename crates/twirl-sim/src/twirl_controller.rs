@@ -32,12 +32,14 @@ use twirl_servo::gait::{
 use twirl_servo::pose_estimate::{PoseEstimate, PoseEstimator};
 
 use crate::config::{HandLayoutKind, SimConfig};
+use crate::gait_choice::TactileUses;
 use crate::hand_setup::HandSetup;
 use crate::line_contact::{LineContactGains, hold_line_contacts};
 use crate::object_pose::twirl_plane;
 use crate::scene::Scene;
 use crate::sensors::JointSensors;
 use crate::simulation::{HandController, Progress, SlipLabels};
+use crate::tactile::{FingertipFrame, TipCylinder};
 
 /// Fraction of the fingertip's polar angle the planar distal link follows.
 pub const WRIST_FOLLOW: f32 = 0.15;
@@ -92,6 +94,12 @@ pub struct TwirlController {
     /// The bar's pose from the joint sensors alone, kept beside the paper
     /// gait (which lifts and lands the fingers it follows).
     pose: Option<PoseTracking>,
+    /// The fingertips' cylinder, where a tactile report is placed.
+    tip_cylinder: TipCylinder,
+    /// r_f of each finger, m.
+    fingertip_radii: [f32; 3],
+    /// What the tactile reports are used for, when there are any.
+    tactile_uses: TactileUses,
 }
 
 /// The pose estimate and what it last gave.
@@ -104,6 +112,9 @@ struct PoseTracking {
     lost: bool,
     /// The paper gait's phase at the last tick.
     phase: Phase,
+    /// A landing finger and its face, waiting for its tactile sensor to
+    /// feel the bar before it is anchored there.
+    pending: Option<(usize, usize)>,
 }
 
 impl PoseTracking {
@@ -115,13 +126,16 @@ impl PoseTracking {
             estimate: None,
             lost: false,
             phase: Phase::Slip,
+            pending: None,
         }
     }
 
     /// Follows the paper gait's lifts and landings (the face each finger
     /// holds comes from the gait, never from the contacts), then updates
-    /// from the fingertips of the sensed `pose`.
-    fn update(&mut self, gait: &PaperGait, pose: &HandPose) {
+    /// from the fingertips of the sensed `pose`. With `felt` (which
+    /// fingertips a tactile sensor feels touching), a landing finger is
+    /// anchored to its face once it is felt, not when the slip begins.
+    fn update(&mut self, gait: &PaperGait, pose: &HandPose, felt: Option<[bool; 3]>) {
         if self.lost {
             return;
         }
@@ -130,18 +144,26 @@ impl PoseTracking {
         let mut event = Ok(());
         if phase != self.phase {
             event = match phase {
-                Phase::Lift => self.estimator.release(h),
+                Phase::Lift => {
+                    self.pending = self.pending.filter(|&(f, _)| f != h);
+                    self.estimator.release(h)
+                }
                 // The pusher lands on the roller's face.
-                Phase::Slip => self
-                    .estimator
-                    .faces()
-                    .get(q)
-                    .copied()
-                    .flatten()
-                    .map_or(Ok(()), |face| self.estimator.land(h, face)),
+                Phase::Slip => {
+                    let face = self.estimator.faces().get(q).copied().flatten();
+                    self.pending = face.map(|face| (h, face));
+                    Ok(())
+                }
                 _ => Ok(()),
             };
             self.phase = phase;
+        }
+        if let Some((finger, face)) = self.pending {
+            let touching = felt.is_none_or(|felt| felt[finger]);
+            if touching && event.is_ok() {
+                self.pending = None;
+                event = self.estimator.land(finger, face);
+            }
         }
         let (tips, angles) = twirl_plane().fingertips(&pose.kinematics);
         match event.and_then(|()| self.estimator.update(&tips, &angles)) {
@@ -178,6 +200,7 @@ impl TwirlController {
         Self::new(
             scene.setup(),
             config.hand.layout,
+            scene.tip_cylinder(),
             ServoConfig::default(),
             gait_config,
             period_s,
@@ -185,10 +208,13 @@ impl TwirlController {
         )
     }
 
-    /// A controller for the hand of `setup`, ticking every `period_s`.
+    /// A controller for the hand of `setup` (its fingertips' cylinder
+    /// `tip_cylinder`, where tactile reports are placed), ticking every
+    /// `period_s`.
     pub fn new(
         setup: &HandSetup,
         layout: HandLayoutKind,
+        tip_cylinder: TipCylinder,
         servo_config: ServoConfig,
         gait_config: GaitConfig,
         period_s: f32,
@@ -228,6 +254,9 @@ impl TwirlController {
                 .then(|| pose.kinematics.map(|k| k.distal_direction)),
             paper: None,
             pose: None,
+            tip_cylinder,
+            fingertip_radii: setup.geometry.fingers.map(|f| f.fingertip_radius),
+            tactile_uses: TactileUses::default(),
         })
     }
 
@@ -267,11 +296,21 @@ impl TwirlController {
                 Self::for_scene(scene, config, GaitConfig::default(), period_s)
             }
             crate::gait_choice::GaitKind::Paper => {
-                let paper = crate::gait_choice::paper_config(scene, config, &gait.paper)
+                let mut paper = crate::gait_choice::paper_config(scene, config, &gait.paper)
                     .map_err(|e| e.to_string())?;
+                paper.land_on_touch = gait.tactile.land_on_touch;
                 Self::paper(scene, config, paper, period_s)
             }
         }
+        .map(|c| c.with_tactile_uses(gait.tactile))
+    }
+
+    /// This controller using the tactile reports (when the hand has
+    /// sensors) for `uses`; the gait's own use, `land_on_touch`, is set in
+    /// its configuration.
+    pub fn with_tactile_uses(mut self, uses: TactileUses) -> Self {
+        self.tactile_uses = uses;
+        self
     }
 
     /// The paper gait, when it drives the hand.
@@ -317,6 +356,29 @@ impl TwirlController {
     pub fn status(&self) -> &GaitStatus {
         &self.status
     }
+
+    /// Where each fingertip's tactile sensor says it touches, as a world
+    /// point from the controller's own forward kinematics of the sensed
+    /// joint angles (the servo applies its force there); `None` for a
+    /// finger without a report, or without tactile sensors.
+    fn sensed_contact_points(
+        &self,
+        pose: &HandPose,
+        sensors: &JointSensors,
+    ) -> [Option<Vector3<f32>>; 3] {
+        let Some(report) = sensors.tactile.filter(|_| self.tactile_uses.servo_contact) else {
+            return [None; 3];
+        };
+        [0, 1, 2].map(|f| {
+            let location = report.contacts[f]?;
+            let frame = FingertipFrame::from_kinematics(
+                &pose.kinematics[f],
+                self.tip_cylinder,
+                self.fingertip_radii[f],
+            );
+            Some(frame.point(&location))
+        })
+    }
 }
 
 impl HandController for TwirlController {
@@ -327,7 +389,8 @@ impl HandController for TwirlController {
     fn update(&mut self, _time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
         let input = HandInput::new(sensors.angles, sensors.velocities);
         let pose = self.servo.sense(&input).map_err(|e| format!("{e:?}"))?;
-        let senses = Senses::from_pose(&pose);
+        let mut senses = Senses::from_pose(&pose);
+        senses.tactile = sensors.tactile.map(|report| report.contacts);
         let mut setpoints = match &mut self.paper {
             Some(paper) => {
                 let mut setpoints = paper
@@ -346,13 +409,18 @@ impl HandController for TwirlController {
         if let Some(along_bar) = &self.line_contacts {
             hold_line_contacts(&mut setpoints, along_bar, LineContactGains::default());
         }
+        let contacts = self.sensed_contact_points(&pose, sensors);
         let out = self
             .servo
-            .forces(&pose, None, &setpoints)
+            .forces_at_contacts(&pose, None, &setpoints, &contacts)
             .map_err(|e| format!("{e:?}"))?;
         self.last_output = Some(out);
         if let (Some(paper), Some(tracking)) = (&self.paper, &mut self.pose) {
-            tracking.update(paper, &pose);
+            let felt = sensors
+                .tactile
+                .filter(|_| self.tactile_uses.estimate_on_touch)
+                .map(|report| report.contacts.map(|c| c.is_some()));
+            tracking.update(paper, &pose, felt);
         }
         Ok(out.torques().map(Into::into))
     }

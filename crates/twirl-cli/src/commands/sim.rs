@@ -209,6 +209,12 @@ pub struct SimArgs {
     /// stiction (sim.hand.tendons, twirl-sim's defaults)
     #[arg(long)]
     pub tendons: bool,
+    /// Give each fingertip a tactile sensor (sim.hand.tactile, twirl-sim's defaults: 1 mm
+    /// taxels, 0.2 mm noise, 0.05 N threshold, 100 Hz); [gait.tactile] says what the
+    /// controller does with its reports (by default: the pose estimate anchors a landing
+    /// finger only once it is felt)
+    #[arg(long)]
+    pub tactile: bool,
     /// Read the configuration from this TOML file (`twirl config` prints the defaults,
     /// every field documented); flags given override it
     #[arg(long, value_name = "FILE")]
@@ -342,6 +348,13 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
             .tendons
             .get_or_insert_with(TendonConfig::default);
     }
+    if args.tactile {
+        config
+            .sim
+            .hand
+            .tactile
+            .get_or_insert_with(twirl_sim::TactileConfig::default);
+    }
     if let Some(Preset::Paper) = args.preset {
         apply_paper_preset(&mut config).map_err(|e| CliError::BadInput(e.to_string()))?;
         if let Some(d) = args.duration {
@@ -397,6 +410,7 @@ fn source(args: &SimArgs) -> String {
         ("--servo-rate", args.servo_rate.is_some()),
         ("--preset", args.preset.is_some()),
         ("--tendons", args.tendons),
+        ("--tactile", args.tactile),
         ("--tendon-rate", args.tendon_rate.is_some()),
     ]
     .into_iter()
@@ -613,6 +627,18 @@ mod tests {
         let line = Line::try_parse_from(std::iter::once("sim").chain(args.iter().copied()))
             .map_err(|e| e.to_string())?;
         configuration(&line.args).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn tactile_gives_every_fingertip_the_default_sensor() {
+        assert_eq!(config(&[]).unwrap().sim.hand.tactile, None);
+        let c = config(&["--tactile"]).unwrap();
+        assert_eq!(
+            c.sim.hand.tactile,
+            Some(twirl_sim::TactileConfig::default())
+        );
+        // What the controller does with the reports stays the file's.
+        assert_eq!(c.gait.tactile, twirl_sim::TactileUses::default());
     }
 
     fn live_of(args: &[&str]) -> Result<Option<SocketAddr>, String> {

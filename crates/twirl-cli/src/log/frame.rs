@@ -19,6 +19,29 @@ pub struct LogFrame {
     pub servo: ServoFrame,
     /// The controller's estimate of the bar's pose, when it keeps one.
     pub estimate: Option<PoseFrame>,
+    /// The fingertips' tactile sensors' last report, when the hand has them.
+    pub tactile: Option<TactileFrame>,
+}
+
+/// One report of the fingertips' tactile sensors (what the controller reads).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TactileFrame {
+    /// When the report was sampled, s (held until the next sample).
+    pub sampled_at_s: f64,
+    /// Each finger's sensed contact, paper numbering; `None` where nothing presses
+    /// above the sensor's threshold.
+    pub fingers: Vec<Option<SensedContact>>,
+}
+
+/// Where one fingertip's sensor says it is touched.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SensedContact {
+    /// Along the fingertip cylinder, m.
+    pub length_m: f64,
+    /// Round it from the pad, rad.
+    pub angle_rad: f64,
+    /// The sensed place on the fingertip in the world, m.
+    pub point_m: [f64; 3],
 }
 
 /// A pose in the world.

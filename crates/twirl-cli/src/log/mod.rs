@@ -18,6 +18,7 @@
 //! | `/servo` | `twirl.ServoTiming` | execution time, jitter, overruns |
 //! | `/tendons` | `twirl.Tendons` | tensions, from the first frame that has them |
 //! | `/bar/estimate` | `foxglove.PoseInFrame` | the controller's estimate of the bar's pose from its joint sensors alone, beside `/bar/pose`, from the first frame that has one (the paper gait) |
+//! | `/tactile` | `twirl.Tactile` | each fingertip's tactile report (place along and round the fingertip, its world point), the controller's only view of the contacts, from the first frame that has one (`--tactile`) |
 //!
 //! A frame is encoded once, as an [`EncodedFrame`]; with the `live` feature,
 //! `live::LiveView` serves the same bytes over the Foxglove WebSocket protocol while the
@@ -58,14 +59,14 @@ pub use absent::OrWhyNot;
 pub use decimate::Decimator;
 pub use frame::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, PoseFrame, ServoFrame,
+    LinkSegment, LogFrame, PoseFrame, SensedContact, ServoFrame, TactileFrame,
 };
 pub use interrupt::{InterruptError, interrupt_flag};
 pub use pace::Pace;
 pub use writer::{
     CHANNELS, CONFIG_METADATA, ChannelSpec, ESTIMATE_CHANNEL, EncodedFrame, LogError, LogStats,
     LogWriter, MESSAGE_ENCODING, OPTIONAL_CHANNELS, SCHEMA_ENCODING, SUMMARY_METADATA,
-    TENDONS_CHANNEL, TWIRL_VERSION,
+    TACTILE_CHANNEL, TENDONS_CHANNEL, TWIRL_VERSION,
 };
 
 #[cfg(test)]

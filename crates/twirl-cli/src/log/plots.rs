@@ -1,5 +1,5 @@
-//! The plot channels: `/fingers/joints`, `/fingers/force`, `/tendons`, `/contacts`, `/gait`
-//! and `/servo`, one twirl.* message each.
+//! The plot channels: `/fingers/joints`, `/fingers/force`, `/tendons`, `/contacts`, `/gait`,
+//! `/servo` and `/tactile`, one twirl.* message each.
 //!
 //! Each message is a Rust struct deriving `foxglove::Encode`: the struct is its schema
 //! (see [`super::schema`]), so a field added here is in the next log's schema with nothing
@@ -19,6 +19,9 @@ use super::scene::timestamp;
 
 /// Why a finger in the air has no force or friction angle.
 pub const IN_THE_AIR: &str = "in the air";
+
+/// Why a fingertip's sensor reports no contact.
+pub const NOT_SENSED: &str = "nothing presses above the sensor's threshold";
 
 /// `/fingers/joints`: joint angles, velocities and torques of each finger.
 #[derive(Debug, Clone, PartialEq, Encode)]
@@ -127,6 +130,39 @@ pub struct FingerContact {
     pub no_angles_because: String,
     /// Whether the contact slides.
     pub slipping: bool,
+}
+
+/// `/tactile`: what each fingertip's tactile sensor reports (the controller's only view of
+/// the contacts), beside the ground truth of `/contacts`.
+#[derive(Debug, Clone, PartialEq, Encode)]
+pub struct Tactile {
+    /// Simulated time.
+    pub timestamp: Timestamp,
+    /// When the report was sampled, s (reports are held between samples).
+    pub sampled_at_s: f64,
+    /// One entry a finger.
+    pub fingers: Vec<FingerTactile>,
+}
+
+/// One fingertip's report.
+#[derive(Debug, Clone, PartialEq, Encode)]
+pub struct FingerTactile {
+    /// Finger number, from 1.
+    pub finger: u32,
+    /// Whether the sensor reports a contact.
+    pub sensed: bool,
+    /// Along the fingertip cylinder, mm; left out when nothing is sensed.
+    pub length_mm: Option<f64>,
+    /// Round the cylinder from the pad, degrees; left out when nothing is sensed.
+    pub angle_deg: Option<f64>,
+    /// World x of the sensed place, m; left out when nothing is sensed.
+    pub x_m: Option<f64>,
+    /// World y of the sensed place, m.
+    pub y_m: Option<f64>,
+    /// World z of the sensed place, m.
+    pub z_m: Option<f64>,
+    /// Why the place is left out (empty when it is there).
+    pub not_sensed_because: String,
 }
 
 /// `/gait`: the twirling gait's phase, each finger's operation and the regrasps done.
@@ -242,6 +278,38 @@ pub fn contacts_message(frame: &LogFrame) -> Contacts {
             }
         }),
     }
+}
+
+/// `/tactile` of `frame`, `None` if the hand has no tactile sensors.
+pub fn tactile_message(frame: &LogFrame) -> Option<Tactile> {
+    let tactile = frame.tactile.as_ref()?;
+    let fingers = tactile
+        .fingers
+        .iter()
+        .zip(1..)
+        .map(|(sensed, finger)| {
+            let of = |value: fn(&super::frame::SensedContact) -> f64| match sensed {
+                Some(c) => OrWhyNot::Value(value(c)),
+                None => OrWhyNot::WhyNot(NOT_SENSED),
+            };
+            let (length_mm, not_sensed_because) = of(|c| c.length_m * 1e3).split();
+            FingerTactile {
+                finger,
+                sensed: sensed.is_some(),
+                length_mm,
+                angle_deg: of(|c| c.angle_rad.to_degrees()).split().0,
+                x_m: of(|c| c.point_m[0]).split().0,
+                y_m: of(|c| c.point_m[1]).split().0,
+                z_m: of(|c| c.point_m[2]).split().0,
+                not_sensed_because,
+            }
+        })
+        .collect();
+    Some(Tactile {
+        timestamp: timestamp(frame.time_ns),
+        sampled_at_s: tactile.sampled_at_s,
+        fingers,
+    })
 }
 
 /// `/gait` of `frame`.

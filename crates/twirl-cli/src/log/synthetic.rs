@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 
 use super::frame::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, PoseFrame, ServoFrame,
+    LinkSegment, LogFrame, PoseFrame, SensedContact, ServoFrame, TactileFrame,
 };
 
 /// Half the bar's width across flats, m.
@@ -77,6 +77,20 @@ pub fn rotating_bar(rotation_rad: f64, frames: usize, duration_ns: u64) -> Vec<L
                         let behind = angle - 1f64.to_radians();
                         [0.0, 0.0, (behind / 2.0).sin(), (behind / 2.0).cos()]
                     },
+                }),
+                // Fingers 1 and 2 feel the bar at their pads; finger 3 in the bring-around
+                // phase feels nothing.
+                tactile: Some(TactileFrame {
+                    sampled_at_s: (duration_ns as f64 * s * 1e-9 * 100.0).floor() / 100.0,
+                    fingers: (0..3)
+                        .map(|k| {
+                            (k as u32 != phase).then_some(SensedContact {
+                                length_m: 0.01,
+                                angle_rad: 0.0,
+                                point_m: [0.02, 0.0, 0.0],
+                            })
+                        })
+                        .collect(),
                 }),
             }
         })

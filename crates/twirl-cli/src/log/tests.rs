@@ -184,6 +184,7 @@ fn a_synthetic_run_reads_back_with_foxglove_schema_names_and_all_channels() {
         ("/contacts", "twirl.Contacts"),
         ("/gait", "twirl.Gait"),
         ("/servo", "twirl.ServoTiming"),
+        ("/tactile", "twirl.Tactile"),
     ]
     .into();
     assert_eq!(
@@ -457,8 +458,8 @@ proptest! {
         log.write_frame(&frame).unwrap();
         log.finish(&json!({})).unwrap();
         let read = read_back(&path);
-        // Every channel, and the synthetic frame's pose estimate.
-        prop_assert_eq!(read.messages.len(), CHANNELS.len() + 1);
+        // Every channel, and the synthetic frame's pose estimate and tactile report.
+        prop_assert_eq!(read.messages.len(), CHANNELS.len() + 2);
         let scene = SceneUpdate::decode(read.raw_on("/scene").next().unwrap()).unwrap();
         // The 3D scene is drawn from sanitised geometry: no NaN reaches Foxglove's renderer.
         prop_assert!(all_finite(&scene), "{:?}", scene);

@@ -24,7 +24,9 @@ use mcap::{Compression, McapError, WriteOptions};
 use serde::Serialize;
 
 use super::frame::LogFrame;
-use super::plots::{self, CommandedForce, Contacts, FingerJoints, Gait, ServoTiming, Tendons};
+use super::plots::{
+    self, CommandedForce, Contacts, FingerJoints, Gait, ServoTiming, Tactile, Tendons,
+};
 use super::scene::{bar_estimate_message, bar_pose_message, scene_message, transforms_message};
 use super::schema::{foxglove_schema, twirl_schema};
 use crate::output::{OutputError, OutputFile};
@@ -104,10 +106,17 @@ pub const ESTIMATE_CHANNEL: ChannelSpec = ChannelSpec {
     schema: foxglove_schema::<PoseInFrame>,
 };
 
+/// The channel added with the first frame that has a tactile report.
+pub const TACTILE_CHANNEL: ChannelSpec = ChannelSpec {
+    topic: "/tactile",
+    schema: twirl_schema::<Tactile>,
+};
+
 /// The channels a run has only when its frames carry them, each registered with the
 /// first frame that does (a run without tendons has no `/tendons`, rather than empty
 /// messages).
-pub const OPTIONAL_CHANNELS: [ChannelSpec; 2] = [TENDONS_CHANNEL, ESTIMATE_CHANNEL];
+pub const OPTIONAL_CHANNELS: [ChannelSpec; 3] =
+    [TENDONS_CHANNEL, ESTIMATE_CHANNEL, TACTILE_CHANNEL];
 
 /// One frame's messages, encoded: one a channel of [`CHANNELS`] in that order, then
 /// those of [`OPTIONAL_CHANNELS`] the frame has.
@@ -141,6 +150,9 @@ impl EncodedFrame {
                     .map(|m| encode(&m))
                     .transpose()?,
                 bar_estimate_message(frame)
+                    .map(|m| encode(&m))
+                    .transpose()?,
+                plots::tactile_message(frame)
                     .map(|m| encode(&m))
                     .transpose()?,
             ],

@@ -471,6 +471,24 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "The friction coefficient the controller assumes (never the simulator's).",
     ),
     (
+        "gait.tactile",
+        "What the controller does with the fingertips' tactile reports (needs \
+         [sim.hand.tactile] or --tactile; each use measured in the README).",
+    ),
+    (
+        "gait.tactile.servo_contact",
+        "The servo applies each force at the sensed contact (eq 22's J') instead of the \
+         assumed one.",
+    ),
+    (
+        "gait.tactile.land_on_touch",
+        "The paper gait ends a landing only when the landing finger feels the bar.",
+    ),
+    (
+        "gait.tactile.estimate_on_touch",
+        "The pose estimate anchors a landing finger to its face only once it is felt.",
+    ),
+    (
         "sim.hand.distal_lean_deg",
         "Each distal link's initial lean from its contact normal, counter-clockwise, degrees \
          (planar layout; unset: the paper gait's pattern, or none for the sweep).",

@@ -14,7 +14,7 @@ use twirl_sim::{FingerContact, Mode, Scene, Simulation, TwirlController};
 use super::timed::{ServoTiming, Timed};
 use crate::log::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, PoseFrame, ServoFrame,
+    LinkSegment, LogFrame, PoseFrame, SensedContact, ServoFrame, TactileFrame,
 };
 
 /// Slip speed above which a contact is flagged as slipping, m/s: well above the creep of a
@@ -174,7 +174,32 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
             overruns,
         },
         estimate: estimate_frame(sim),
+        tactile: tactile_frame(sim),
     }
+}
+
+/// The tactile sensors' last report, each sensed place also as a world point on the
+/// fingertip where it stands now.
+fn tactile_frame(sim: &TwirlSimulation) -> Option<TactileFrame> {
+    let report = sim.tactile_report()?;
+    let frames = sim.scene().fingertip_frames();
+    let fingers = report
+        .contacts
+        .iter()
+        .zip(&frames)
+        .map(|(sensed, frame)| {
+            let (sensed, frame) = (sensed.as_ref()?, frame.as_ref()?);
+            Some(SensedContact {
+                length_m: f64::from(sensed.length_m),
+                angle_rad: f64::from(sensed.angle_rad),
+                point_m: v3(&frame.point(sensed)),
+            })
+        })
+        .collect();
+    Some(TactileFrame {
+        sampled_at_s: report.sampled_at_s,
+        fingers,
+    })
 }
 
 /// The controller's pose estimate in the world: its plane pose placed at the bar's

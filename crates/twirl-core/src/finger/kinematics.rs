@@ -145,6 +145,36 @@ pub fn joint_torques(
 }
 
 impl FingerKinematics {
+    /// This posture with its contact moved to `point` (world, m), a point
+    /// fixed on the distal link: `tip` becomes `point` and `jacobian` eq
+    /// 22's J' there, so that [`joint_torques`](Self::joint_torques) and
+    /// [`wrench_torques`](Self::wrench_torques) apply the force at the
+    /// contact a tactile sensor found instead of at the assumed one (the
+    /// force error of eqs 21-22 removed). Axes, joints and directions are
+    /// unchanged.
+    ///
+    /// Errors: a non-finite coordinate of `point` (`"point"`).
+    ///
+    /// ```
+    /// use twirl_core::finger::FingerGeometry;
+    /// let finger = FingerGeometry::planar_default_finger();
+    /// let k = finger.kinematics(&[0.3, 0.5, 0.4]).unwrap();
+    /// // At the assumed contact, J' is J.
+    /// assert_eq!(k.at_contact_point(&k.tip).unwrap().jacobian, k.jacobian);
+    /// ```
+    pub fn at_contact_point(&self, point: &Vector3<f32>) -> Result<Self, KinematicsError> {
+        check_entries("point", point.iter())?;
+        let jacobian = point_jacobian(&self.joint_axes, &self.joint_positions, point);
+        if !all_finite(&jacobian) {
+            return Err(KinematicsError::Overflow { field: "jacobian" });
+        }
+        Ok(Self {
+            tip: *point,
+            jacobian,
+            ..*self
+        })
+    }
+
     /// Eq. 20 at this posture: tau = J^T F, N m (see [`joint_torques`]).
     pub fn joint_torques(&self, force: &Vector3<f32>) -> Result<Vector3<f32>, KinematicsError> {
         joint_torques(&self.jacobian, force)

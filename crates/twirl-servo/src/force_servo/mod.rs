@@ -18,9 +18,10 @@
 //! (r_f = 0, fixed l_f: the finger module's `tip`); damping acts on the
 //! fingertip's world velocity as eq 19 prints it unless the set point asks
 //! for velocity relative to its origin ([`DampingReference`]); F_s is
-//! scaled down to [`ServoConfig::max_force_n`]. Tactile contact locations
-//! and an object-pose estimate are inputs already ([`HandInput`]); only
-//! [`Origin::ObjectCentre`] reads the latter for now.
+//! scaled down to [`ServoConfig::max_force_n`]. An object-pose estimate is
+//! an input ([`HandInput`]), read by [`Origin::ObjectCentre`]; with tactile
+//! sensing the force is applied at the sensed contact instead of the
+//! assumed one ([`ForceServo::forces_at_contacts`], eq 22's J').
 //!
 //! ```
 //! use nalgebra::Vector3;

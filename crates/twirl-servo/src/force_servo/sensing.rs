@@ -14,13 +14,15 @@ pub struct ObjectEstimate {
 }
 
 /// Where a tactile sensor says a fingertip touches, in the fingertip's own
-/// terms (section 4, Figure 4-1): the distance `l_f` along the distal link
-/// from joint 3 and the angle `theta_c` round its cylinder.
+/// terms (section 4, Figure 4-1): the distance `l_f` along the fingertip's
+/// cylinder and the angle `theta_c` round it.
 ///
-/// Reserved for later: the servo assumes the paper's fixed contact
-/// (r_f = 0, constant l_f) and the default gait ignores this. It is here so
-/// that tactile sensing can correct the landing of a finger (the open-loop
-/// gait's weak point) without changing any signature.
+/// The gait reads it through [`Senses::tactile`](crate::gait::Senses) (a
+/// landing ends when the landing finger's sensor reports its contact); the
+/// servo takes the contact as a point
+/// ([`ForceServo::forces_at_contacts`](super::ForceServo::forces_at_contacts)),
+/// which the caller makes from this with its own forward kinematics and
+/// its fingertip's shape.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLocation {
     /// l_f, m.

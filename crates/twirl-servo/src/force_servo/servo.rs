@@ -6,7 +6,7 @@ use twirl_core::finite::check_entries;
 use twirl_core::spherical::{SphericalForce, SphericalFrame, spherical_force};
 
 use super::error::{ForceServoSetupError, ServoConfigError, ServoError, ServoErrorKind};
-use super::sensing::{ContactLocation, ObjectEstimate};
+use super::sensing::ObjectEstimate;
 use super::setpoint::{DampingReference, DistalHold, FingerSetpoint, Origin};
 
 /// What the servo reads each tick.
@@ -18,9 +18,6 @@ pub struct HandInput {
     pub joint_velocities: [[f32; 3]; 3],
     /// An object-pose estimate, needed only by [`Origin::ObjectCentre`].
     pub object: Option<ObjectEstimate>,
-    /// Tactile contact locations: reserved, unused by the servo (it assumes
-    /// the paper's fixed contact point).
-    pub contacts: [Option<ContactLocation>; 3],
 }
 
 impl HandInput {
@@ -30,7 +27,6 @@ impl HandInput {
             joint_angles,
             joint_velocities,
             object: None,
-            contacts: [None; 3],
         }
     }
 }
@@ -184,8 +180,33 @@ impl ForceServo {
         object: Option<&ObjectEstimate>,
         setpoints: &[FingerSetpoint; 3],
     ) -> Result<HandOutput, ServoError> {
-        let [a, b, c] =
-            [0, 1, 2].map(|finger| self.finger_force(finger, pose, object, &setpoints[finger]));
+        self.forces_at_contacts(pose, object, setpoints, &[None; 3])
+    }
+
+    /// [`Self::forces`] with each force applied where a tactile sensor
+    /// found the contact: for a finger with a point in `contacts` (world,
+    /// m, on its fingertip), tau = J'^T F with eq 22's J' at that point
+    /// ([`FingerKinematics::at_contact_point`]) instead of eq 20's J at
+    /// the assumed contact, so the force the fingertip exerts is the one
+    /// commanded (eqs 21-22's error removed). The stiffness law (eqs
+    /// 14-19) still acts on the nominal fingertip: the set points are
+    /// planned for it (a landing target already allows for r_f), and
+    /// moving the law's point by r_f would shift every stiffness force by
+    /// K r_f. A finger with `None` keeps the assumed contact.
+    ///
+    /// Errors: as [`Self::forces`], and a non-finite contact point
+    /// (`Kinematics`, field `"point"`).
+    pub fn forces_at_contacts(
+        &self,
+        pose: &HandPose,
+        object: Option<&ObjectEstimate>,
+        setpoints: &[FingerSetpoint; 3],
+        contacts: &[Option<Vector3<f32>>; 3],
+    ) -> Result<HandOutput, ServoError> {
+        let [a, b, c] = [0, 1, 2].map(|finger| {
+            let contact = contacts[finger].as_ref();
+            self.finger_force(finger, pose, object, &setpoints[finger], contact)
+        });
         Ok(HandOutput {
             fingers: [a?, b?, c?],
         })
@@ -230,6 +251,7 @@ impl ForceServo {
         pose: &HandPose,
         object: Option<&ObjectEstimate>,
         setpoint: &FingerSetpoint,
+        contact: Option<&Vector3<f32>>,
     ) -> Result<FingerOutput, ServoError> {
         let fail = |kind| ServoError { finger, kind };
         let k = &pose.kinematics[finger];
@@ -251,13 +273,23 @@ impl ForceServo {
         )
         .map_err(|e| fail(ServoErrorKind::Spherical(e)))?;
         let force = limit_norm(spherical.force, self.config.max_force_n);
+        let sensed;
+        let at = match contact {
+            Some(point) => {
+                sensed = k
+                    .at_contact_point(point)
+                    .map_err(|e| fail(ServoErrorKind::Kinematics(e)))?;
+                &sensed
+            }
+            None => k,
+        };
         let torques = match &setpoint.distal {
-            None => k.joint_torques(&force),
+            None => at.joint_torques(&force),
             Some(hold) => {
                 let omega = k.angular_jacobian() * pose.joint_velocities[finger];
                 let moment = distal_moment(hold, &k.distal_direction, &omega)
                     .map_err(|(field, value)| fail(ServoErrorKind::Input { field, value }))?;
-                k.wrench_torques(&force, &moment)
+                at.wrench_torques(&force, &moment)
             }
         }
         .map_err(|e| fail(ServoErrorKind::Kinematics(e)))?;

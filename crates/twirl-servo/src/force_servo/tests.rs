@@ -660,3 +660,54 @@ fn bad_sensor_values_and_set_points_are_the_ticks_errors() {
     // Nothing written on an error.
     assert_eq!(torques, [[7.0; 3]; 3]);
 }
+
+/// Eqs 20-22: at a sensed contact on the cylindrical fingertip, the
+/// servo's torques make the fingertip exert the commanded force there
+/// (J'^T F inverted through J'^T gives F back), while the assumed contact's
+/// J^T F exerts a different force at the same true contact (eq 21's error);
+/// a finger without a sensed contact keeps eq 20.
+#[test]
+fn a_force_at_the_sensed_contact_is_the_commanded_one() {
+    let layout = StanfordJplHandLayout::default();
+    let hand = layout.hand().unwrap();
+    let servo = servo(hand);
+    let input = HandInput::new(layout.nominal_joint_angles(), [[0.0; 3]; 3]);
+    let pose = servo.sense(&input).unwrap();
+    let k = pose.kinematics[0];
+    let finger = hand.fingers[0];
+    // 8 mm short of the nominal l_f, 40 degrees round from the pad.
+    let truth = twirl_core::contact::ContactLocation::on_fingertip(
+        &finger,
+        finger.contact_length() - 0.008,
+        40f32.to_radians(),
+    );
+    let at = k.contact(&truth).unwrap();
+    let origin = k.tip + Vector3::new(0.0, 0.03, 0.01);
+    let coords = SphericalCoords::from_displacement(&(origin - k.tip), 0.0).unwrap();
+    let push = SphericalSetpoint {
+        r_o: coords.r(),
+        theta_o: coords.theta(),
+        phi_o: coords.phi(),
+        bias: Vector3::new(1.0, 0.2, -0.1),
+        stiffness: Vector3::zeros(),
+        damping: 0.0,
+    };
+    let setpoints = [FingerSetpoint::new(Origin::World(origin), push); 3];
+    let assumed = servo.forces(&pose, None, &setpoints).unwrap();
+    let sensed = servo
+        .forces_at_contacts(&pose, None, &setpoints, &[Some(at.point), None, None])
+        .unwrap();
+    let commanded = sensed.fingers[0].force;
+    assert_eq!(commanded, assumed.fingers[0].force, "the law is unchanged");
+    let exerted = |tau: &Vector3<f32>| at.jacobian.transpose().try_inverse().unwrap() * tau;
+    let error = |tau| (exerted(tau) - commanded).norm();
+    assert!(error(&sensed.fingers[0].torques) < 1e-4);
+    assert!(error(&assumed.fingers[0].torques) > 0.05);
+    assert_eq!(sensed.fingers[1..], assumed.fingers[1..]);
+    let nan = Vector3::new(f32::NAN, 0.0, 0.0);
+    assert!(
+        servo
+            .forces_at_contacts(&pose, None, &setpoints, &[None, Some(nan), None])
+            .is_err()
+    );
+}

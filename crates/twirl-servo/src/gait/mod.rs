@@ -3,8 +3,10 @@
 //! State machines that turn the controller's own senses (fingertips from
 //! joint angles, their velocities, each fingertip's turn, phase time) into
 //! one spherical set point per finger each tick (eqs 14-19). They never
-//! read the bar's pose; an object-pose estimate and tactile contact
-//! locations are accepted in [`Senses`] for later.
+//! read the bar's pose. An object-pose estimate is accepted in [`Senses`]
+//! (unused by the paper gait); tactile contact locations are too, and the
+//! paper gait can end its landings on them (`PaperConfig::land_on_touch`,
+//! off by default: measured in the README's tactile section).
 //!
 //! Both gaits keep one parallel pair of bar faces for good and hand it
 //! from finger to finger. In each regrasp (60 degrees of bar turn, three a

@@ -355,9 +355,14 @@ impl PaperGait {
                 self.enter(Phase::Land, senses)?;
             }
             Phase::Land => {
+                let h = self.roles.h;
+                let touching = match (&senses.tactile, c.land_on_touch) {
+                    (Some(sensed), true) => sensed[h].is_some(),
+                    _ => self.h_on_face(senses) <= c.contact_tolerance_m,
+                };
                 let landed = self.phase_time >= c.land_min_time_s
-                    && self.h_on_face(senses) <= c.contact_tolerance_m
-                    && senses.fingertip_velocities[self.roles.h].norm() <= c.settle_speed_m_per_s;
+                    && touching
+                    && senses.fingertip_velocities[h].norm() <= c.settle_speed_m_per_s;
                 if landed || self.phase_time >= c.land_max_time_s {
                     self.plan_slip(senses);
                     self.slow_for = 0.0;

@@ -144,6 +144,16 @@ pub struct PaperConfig {
     pub contact_tolerance_m: f32,
     /// ... and slower than this, m/s.
     pub settle_speed_m_per_s: f32,
+    /// With tactile sensing ([`Senses::tactile`](super::Senses)): end a
+    /// landing only once the landing finger's sensor reports its contact
+    /// (or at `land_max_time_s`), instead of when its fingertip reaches
+    /// the face where the dead reckoning puts it. Off by default: measured
+    /// in the README's tactile section, the landing finger's impact pushes
+    /// the bar away and the landing's world-fixed target then holds the
+    /// fingertip just off the face, so the rule waits out most landings;
+    /// the slip's push, which has no radial stiffness, is what brings the
+    /// pusher back onto the face (the umbrella's `tests/sim_tactile.rs`).
+    pub land_on_touch: bool,
     /// How long the disturbance force takes to build up, s.
     pub disturbance_ramp_s: f32,
     /// The slip has stopped when the disturbance finger turns about the
@@ -201,6 +211,7 @@ impl Default for PaperConfig {
             land_max_time_s: 0.3,
             contact_tolerance_m: 0.001,
             settle_speed_m_per_s: 0.01,
+            land_on_touch: false,
             disturbance_ramp_s: 0.15,
             slip_stop_rate_rad_per_s: 2.0_f32.to_radians(),
             slip_settle_s: 0.05,

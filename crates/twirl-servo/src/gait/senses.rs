@@ -27,9 +27,13 @@ pub struct Senses {
     /// An object-pose estimate: when given, its centre replaces the
     /// gait's fingertip estimate of the bar's centre.
     pub object: Option<ObjectEstimate>,
-    /// Tactile contact locations: reserved for correcting landings (the
-    /// open-loop gait's weak point); the default gait ignores them.
-    pub contacts: [Option<ContactLocation>; 3],
+    /// The fingertips' tactile sensors, when the hand has them: each
+    /// finger's sensed contact, `None` where nothing presses above the
+    /// sensor's threshold. With `PaperConfig::land_on_touch` the paper
+    /// gait ends a landing when the landing finger's sensor reports its
+    /// contact, instead of when its fingertip reaches the face where the
+    /// dead reckoning puts it.
+    pub tactile: Option<[Option<ContactLocation>; 3]>,
 }
 
 impl Senses {
@@ -45,7 +49,7 @@ impl Senses {
             joint_torques: None,
             tendon_tensions: None,
             object: None,
-            contacts: [None; 3],
+            tactile: None,
         }
     }
 

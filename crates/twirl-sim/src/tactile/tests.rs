@@ -379,3 +379,60 @@ fn a_pinchs_reports_place_the_contacts_within_a_taxel() {
         assert!(worst > 0.0 && worst < bound, "{mode}: {worst} vs {bound}");
     }
 }
+
+/// The controller sees the bar only through its sensors: with the bar
+/// moved 5 mm and the contacts unchanged (no physics step between), every
+/// use of the tactile reports on, the commands are bit for bit the same.
+#[test]
+fn moving_the_bar_without_changing_the_contacts_leaves_the_commands() {
+    use crate::gait_choice::{GaitSettings, TactileUses, paper_contacts, paper_leans};
+    use crate::simulation::HandController;
+    use crate::twirl_controller::TwirlController;
+
+    let mut config = SimConfig::for_mode(Mode::Planar);
+    let gait = GaitSettings {
+        tactile: TactileUses {
+            servo_contact: true,
+            land_on_touch: true,
+            estimate_on_touch: true,
+        },
+        ..GaitSettings::default()
+    };
+    let section = config.validate_fields().unwrap();
+    config.hand.contacts =
+        Some(paper_contacts(&section, config.hand.fingertip_radius_m, &gait.paper).unwrap());
+    config.hand.distal_lean_deg = Some(paper_leans(&gait.paper));
+    let mut scene = Scene::new(&config).unwrap();
+    let mut controller = TwirlController::for_gait(&scene, &config, &gait, 1e-3).unwrap();
+    let mut sensor = TactileSensor::new(&TactileConfig::default(), config.seed).unwrap();
+    let read = |scene: &Scene, sensor: &mut TactileSensor| {
+        let (contacts, frames) = scene.tactile_inputs();
+        let mut sensors = scene.joint_sensors();
+        sensors.tactile = Some(*sensor.sample(scene.time_s(), &contacts, &frames));
+        (sensors, contacts)
+    };
+    // Into the first roll: two fingers hold, the travelling one is off.
+    for _ in 0..400 {
+        let (sensors, _) = read(&scene, &mut sensor);
+        let torques = controller.update(scene.time_s(), &sensors).unwrap();
+        scene.set_joint_torques(&torques);
+        scene.step();
+    }
+    let (mut twin, mut twin_sensor) = (controller.clone(), sensor.clone());
+    let (sensors, contacts) = read(&scene, &mut sensor);
+    let sensed = sensors.tactile.unwrap().contacts;
+    assert_eq!(sensed.iter().flatten().count(), 2, "{sensed:?}");
+    let before = controller.update(scene.time_s(), &sensors).unwrap();
+
+    let bar = scene.bar_pose().position;
+    scene.engine.shift_bar([0.004, -0.003]);
+    assert!((scene.bar_pose().position - bar).norm() > 0.0049);
+    let (moved, moved_contacts) = read(&scene, &mut twin_sensor);
+    // What the sensor reads of a contact (its slip velocity, from the bar's
+    // poses, changes: the sensor never reads it).
+    let read_of = |c: &[FingerContact; 3]| c.map(|c| (c.touching, c.normal_force, c.point));
+    assert_eq!(read_of(&moved_contacts), read_of(&contacts));
+    assert_eq!(moved.tactile, sensors.tactile);
+    let after = twin.update(scene.time_s(), &moved).unwrap();
+    assert_eq!(after, before);
+}
