@@ -450,3 +450,23 @@ fn the_example_is_documented_and_plans() {
     assert_eq!(plan.trials.len(), 80);
     assert_eq!(plan.trials[0].config.run.regrasps, 30);
 }
+
+/// Every spec the README's robustness section runs reads and plans: each trial drawn and
+/// its configuration validated, as `twirl sweep` does before the first trial.
+#[test]
+fn every_shipped_robustness_spec_plans() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/robustness");
+    let mut specs: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    specs.sort();
+    assert!(specs.len() >= 8, "{specs:?}");
+    for path in specs {
+        let spec = Spec::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let plan = twirl_cli::sweep::plan::plan(&spec)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(!plan.trials.is_empty(), "{}", path.display());
+    }
+}
