@@ -144,6 +144,9 @@ pub struct JointFrame {
     pub velocities_rad_s: Vec<f64>,
     /// Joint torques applied, N m.
     pub torques_nm: Vec<f64>,
+    /// Each joint at a limit of `sim.hand.joint_limits_deg`: -1 at its lower, 1 at its
+    /// upper, 0 inside its range (always 0 without limits).
+    pub at_limit: Vec<i32>,
 }
 
 /// The commanded fingertip force, in the spherical servo's frame and in the world.

@@ -11,7 +11,7 @@
 //! | `/scene` | `foxglove.SceneUpdate` | bar prism, finger links, fingertip cylinders, contact points, force arrows, friction cones |
 //! | `/tf` | `foxglove.FrameTransforms` | world to `bar` and to each `finger N tip` |
 //! | `/bar/pose` | `foxglove.PoseInFrame` | the bar's ground-truth pose in `world` |
-//! | `/fingers/joints` | `twirl.FingerJoints` | joint angles, velocities, torques |
+//! | `/fingers/joints` | `twirl.FingerJoints` | joint angles, velocities, torques, which joints are at a limit |
 //! | `/fingers/force` | `twirl.CommandedForce` | commanded force, spherical and Cartesian |
 //! | `/contacts` | `twirl.Contacts` | normal and tangential force, force and friction angles, slip, the bar's rotation |
 //! | `/gait` | `twirl.Gait` | phase, each finger's operation, regrasps |

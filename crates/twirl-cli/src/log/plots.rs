@@ -43,6 +43,10 @@ pub struct Joints {
     pub velocities_rad_s: Vec<f64>,
     /// Torques, N m.
     pub torques_nm: Vec<f64>,
+    /// Each joint at a limit (`sim.hand.joint_limits_deg`): -1 lower, 1 upper, 0 free.
+    pub at_limit: Vec<i32>,
+    /// Whether any of the finger's joints is at a limit.
+    pub finger_at_limit: bool,
 }
 
 /// `/fingers/force`: the fingertip force each finger's servo commands.
@@ -211,6 +215,8 @@ pub fn joints_message(frame: &LogFrame) -> FingerJoints {
             angles_rad: f.joints.angles_rad.clone(),
             velocities_rad_s: f.joints.velocities_rad_s.clone(),
             torques_nm: f.joints.torques_nm.clone(),
+            at_limit: f.joints.at_limit.clone(),
+            finger_at_limit: f.joints.at_limit.iter().any(|&side| side != 0),
         }),
     }
 }

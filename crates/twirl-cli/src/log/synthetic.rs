@@ -142,6 +142,8 @@ fn finger(k: usize, angle: f64, rate_rad_s: f64, s: f64, phase: u32) -> FingerFr
             angles_rad: vec![angle, -angle / 2.0, angle / 4.0],
             velocities_rad_s: vec![rate_rad_s, -rate_rad_s / 2.0, rate_rad_s / 4.0],
             torques_nm: vec![0.01, -0.02, 0.005],
+            // Finger 1's base joint rests on its upper limit.
+            at_limit: vec![i32::from(k == 0), 0, 0],
         },
         commanded: CommandedForce {
             spherical_n: [NORMAL_FORCE_N, TANGENTIAL_FORCE_N, 0.0],

@@ -524,3 +524,41 @@ fn frames_of_a_simulated_run_conform_to_the_schemas_and_match_its_ground_truth()
     }
     assert!(frame.fingers.iter().filter(|f| f.contact.is_some()).count() >= 2);
 }
+
+#[test]
+fn a_joint_at_its_limit_is_logged_as_the_simulator_reports_it() {
+    use crate::run::Run;
+    use crate::run::config::RunConfig;
+
+    // Joint 1's lower limit at the lowest first angle of the three fingers: that finger
+    // starts on it; the others are free.
+    let mut config = RunConfig::default();
+    let q0 = Run::new(&config)
+        .unwrap()
+        .simulation()
+        .scene()
+        .setup()
+        .initial_joint_angles;
+    let lowest = (0..3)
+        .min_by(|&a, &b| q0[a][0].total_cmp(&q0[b][0]))
+        .unwrap();
+    let wide = [-180.0, 180.0];
+    config.sim.hand.joint_limits_deg = Some([[q0[lowest][0].to_degrees(), 180.0], wide, wide]);
+    let run = Run::new(&config).unwrap();
+    let frame = run.frame();
+    let reported = run.simulation().scene().joints_at_limit();
+    for (f, finger) in frame.fingers.iter().enumerate() {
+        let expected = if f == lowest {
+            vec![-1, 0, 0]
+        } else {
+            vec![0; 3]
+        };
+        assert_eq!(finger.joints.at_limit, expected, "finger {f}: {reported:?}");
+    }
+    let joints = plots::joints_message(&frame);
+    assert!(joints.fingers[lowest].finger_at_limit);
+    assert_eq!(
+        joints.fingers.iter().filter(|f| f.finger_at_limit).count(),
+        1
+    );
+}

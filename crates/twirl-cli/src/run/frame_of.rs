@@ -8,6 +8,7 @@
 //! [`SLIP_SPEED_M_S`].
 
 use nalgebra::{UnitQuaternion, Vector3};
+use twirl_core::finger::LimitSide;
 use twirl_servo::gait::{Operation, Phase};
 use twirl_sim::{FingerContact, Mode, Scene, Simulation, TwirlController};
 
@@ -100,6 +101,7 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
     let contacts = scene.contacts();
     let tensions = sim.tendons().tensions();
     let config = scene.config();
+    let at_limit = scene.joints_at_limit();
     let fingers = (0..3)
         .map(|f| {
             let shape = scene.finger_shape(f);
@@ -141,6 +143,14 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
                         .map(|&a| f64::from(a))
                         .collect(),
                     torques_nm: torques[f].iter().map(|&a| f64::from(a)).collect(),
+                    at_limit: at_limit[f]
+                        .iter()
+                        .map(|side| match side {
+                            LimitSide::Lower => -1,
+                            LimitSide::Free => 0,
+                            LimitSide::Upper => 1,
+                        })
+                        .collect(),
                 },
                 commanded,
                 contact: contact_frame(&contacts[f], config.hand.friction[f], config.mode),
