@@ -87,7 +87,7 @@ fn three_fingers_hold_the_bar_still_for_a_second_in_both_modes() {
 
 #[test]
 fn same_config_and_seed_give_bit_identical_runs() {
-    let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+    let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::Axial);
     config.hand.placement_noise_m = 3e-4;
     config.seed = 42;
     let (_, _, a) = run_hold(&config, PinchGains::default(), 300);

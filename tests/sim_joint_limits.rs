@@ -11,11 +11,11 @@ fn scenes() -> Vec<(&'static str, SimConfig)> {
     let planar = SimConfig::default();
     let mut planar2d = SimConfig::default();
     planar2d.physics.planar_engine = PlanarEngine::Rapier2d;
-    let spatial = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+    let spatial = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::Axial);
     vec![
         ("rapier3d planar", planar),
         ("rapier2d planar", planar2d),
-        ("3d stanford-jpl", spatial),
+        ("3d axial", spatial),
     ]
 }
 

@@ -37,7 +37,7 @@ fn hold(config: &SimConfig, shape: FingertipShape, gains: PinchGains, steps: usi
 
 #[test]
 fn three_line_contacts_hold_the_bar_against_a_twist() {
-    let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+    let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::Axial);
     let t = hold(&config, FingertipShape::Line, PinchGains::default(), 600);
     let tilt = t.max_tilt().to_degrees();
     assert!(tilt < 0.5, "yawed {tilt} degrees");
@@ -50,7 +50,7 @@ fn three_line_contacts_hold_the_bar_against_a_twist() {
 
 #[test]
 fn a_two_finger_line_pinch_holds_the_bar_against_a_twist() {
-    let (config, gains) = two_finger_pinch(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+    let (config, gains) = two_finger_pinch(Mode::ThreeD, HandLayoutKind::Axial);
     let t = hold(&config, FingertipShape::Line, gains, 600);
     let tilt = t.max_tilt().to_degrees();
     assert!(tilt < 0.5, "yawed {tilt} degrees");
@@ -60,7 +60,7 @@ fn a_two_finger_line_pinch_holds_the_bar_against_a_twist() {
 fn a_two_finger_point_pinch_lets_the_bar_yaw() {
     // The same pinch with ball fingertips: two points carry no moment
     // about the line between them, and the bar turns out of the plane.
-    let (config, gains) = two_finger_pinch(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+    let (config, gains) = two_finger_pinch(Mode::ThreeD, HandLayoutKind::Axial);
     let t = hold(&config, FingertipShape::Point, gains, 400);
     let tilt = t.max_tilt().to_degrees();
     assert!(tilt > 10.0, "yawed only {tilt} degrees");

@@ -1,5 +1,5 @@
 //! The Stanford/JPL hand on one palm in the simulator
-//! (`hand.layout = "stanford_jpl_palm"`): rapier's chains are twirl-core's
+//! (`hand.layout = "stanford_jpl"`): rapier's chains are twirl-core's
 //! at the first grasp, every fingertip lies along the bar on its face with
 //! the fingers' joint 1 axes outside the bar, the joint limits are on, and
 //! the pinch holds the bar.
@@ -12,7 +12,7 @@ use twirl_sim::{
 };
 
 fn palm() -> SimConfig {
-    SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJplPalm)
+    SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl)
 }
 
 #[test]

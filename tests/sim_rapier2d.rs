@@ -103,7 +103,7 @@ fn what_the_plane_cannot_hold_is_refused_by_name() {
     config.physics.gravity_m_s2 = [0.0, 0.0, -9.81];
     let e = Scene::new(&config).err().unwrap();
     assert_eq!(e.field, "physics.gravity_m_s2[2]");
-    let mut config = SimConfig::for_layout(Mode::Planar, HandLayoutKind::StanfordJpl);
+    let mut config = SimConfig::for_layout(Mode::Planar, HandLayoutKind::Axial);
     config.physics.planar_engine = PlanarEngine::Rapier2d;
     assert_eq!(Scene::new(&config).err().unwrap().field, "hand.layout");
     // rapier3d's planar scene takes both.

@@ -64,7 +64,7 @@ fn stanford_jpl_fingertips_turn_with_the_bar_and_barely_roll() {
     // The axial layout turns the first regrasp, but its locked line
     // contacts move along their faces by under 2 mm in the sweep, a fifth
     // of the 10.5 mm landing offset the grasp needs to repeat.
-    let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+    let config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::Axial);
     let mut sim = simulation(&config);
     let mut sweep_start = None;
     let mut creep = [0.0f32; 3];

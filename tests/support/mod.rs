@@ -8,7 +8,7 @@ use twirl_sim::{ContactPlacement, HandLayoutKind, Mode, PinchGains, SimConfig, S
 /// to the plane, and the Stanford/JPL finger with the bar free.
 pub const HANDS: [(Mode, HandLayoutKind); 2] = [
     (Mode::Planar, HandLayoutKind::Planar),
-    (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    (Mode::ThreeD, HandLayoutKind::Axial),
 ];
 
 /// A pinch of the thumb (face 0) against finger 2 (face 3), each `along_m`

@@ -160,11 +160,9 @@ fn the_printed_configuration_gives_the_same_run_as_the_defaults() {
     let three_d = twirl(&["config", "--mode", "3d"]);
     let text = String::from_utf8(three_d.stdout).unwrap();
     assert!(text.contains("mode = \"3d\"") && text.contains("layout = \"planar\""));
-    let axial = twirl(&["config", "--mode", "3d", "--layout", "stanford-jpl"]);
+    let axial = twirl(&["config", "--mode", "3d", "--layout", "axial"]);
     let text = String::from_utf8(axial.stdout).unwrap();
-    assert!(
-        text.contains("layout = \"stanford_jpl\"") && text.contains("finger_spacing_m = 0.012")
-    );
+    assert!(text.contains("layout = \"axial\"") && text.contains("finger_spacing_m = 0.012"));
 }
 
 #[test]

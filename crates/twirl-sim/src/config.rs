@@ -58,12 +58,15 @@ pub enum HandLayoutKind {
     /// bar at the end of the distal link.
     #[default]
     Planar,
-    /// The Stanford/JPL finger (joint 1 across joints 2 and 3, which are
-    /// parallel), the distal link itself lying along the bar. It holds the
+    /// Stanford/JPL fingers (joint 1 across joints 2 and 3, which are
+    /// parallel) set axially (twirl-core's `AxialHandLayout`): the thumb
+    /// from one end of the bar with joint 1 on its axis, the two fingers
+    /// from the other, each distal link lying along the bar. It holds the
     /// bar and turns it the first regrasp, but its fingertips turn with the
     /// bar and barely roll, so the gait's contact pattern walks off the
-    /// faces by the second ([`SimConfig::for_mode`]).
-    StanfordJpl,
+    /// faces by the second ([`SimConfig::for_mode`]). Kept as a named
+    /// layout beside the paper's hand.
+    Axial,
     /// The Stanford/JPL hand as the paper used it (twirl-core's
     /// `StanfordJplPalmLayout`): three fingers on one palm across the bar's
     /// +z end, the thumb opposing two fingers, every joint 1 outside the
@@ -71,7 +74,7 @@ pub enum HandLayoutKind {
     /// layout's joint limits. [`SimConfig::for_layout`] gives it its 8 cm
     /// bar (joint 3 1 cm above the bar's end) and its limits. 3D mode; no
     /// gait twirls on it yet.
-    StanfordJplPalm,
+    StanfordJpl,
 }
 
 /// The bar.
@@ -364,8 +367,8 @@ impl SimConfig {
     /// freedom, so it can yaw and slide along its axis, held by the
     /// fingertips' line contacts alone.
     ///
-    /// The 3D default is not the Stanford/JPL finger ([`Self::for_layout`]
-    /// with [`HandLayoutKind::StanfordJpl`]): its fingertips turn with the
+    /// The 3D default is not the axial Stanford/JPL layout
+    /// ([`Self::for_layout`] with [`HandLayoutKind::Axial`]): its fingertips turn with the
     /// bar about joint 1 and barely roll, so the gait's contact pattern
     /// walks off the faces by the second regrasp. The crate docs' "3D
     /// mode" section gives the reasoning and the measurements.
@@ -375,18 +378,18 @@ impl SimConfig {
 
     /// The defaults for `mode` with the finger layout `layout`: the first
     /// grasp's finger spacing is 10.5 mm for the stand-in (the gait's
-    /// landing offset) and 12 mm for the Stanford/JPL finger (its two
-    /// fingers' knuckles clear each other).
+    /// landing offset), 12 mm for the axial layout (its two fingers'
+    /// knuckles clear each other) and the palm's own for the paper's hand.
     pub fn for_layout(mode: Mode, layout: HandLayoutKind) -> Self {
         let mut config = Self {
             mode,
             ..Self::default()
         };
         config.hand.layout = layout;
-        if layout == HandLayoutKind::StanfordJpl {
+        if layout == HandLayoutKind::Axial {
             config.hand.finger_spacing_m = 0.012;
         }
-        if layout == HandLayoutKind::StanfordJplPalm {
+        if layout == HandLayoutKind::StanfordJpl {
             let palm = twirl_core::finger::StanfordJplPalmLayout::default();
             config.hand.finger_spacing_m = palm.finger_separation;
             // Joint 3 1 cm above the bar's end, the fingertip's end 2.5 cm
@@ -426,7 +429,7 @@ impl SimConfig {
             return Err(ConfigError::new(
                 "hand.fingertip_shape",
                 "point",
-                "only the stanford_jpl layouts have a point fingertip",
+                "only the stanford_jpl and axial layouts have a point fingertip",
             ));
         }
         non_negative("hand.finger_spacing_m", h.finger_spacing_m)?;
@@ -530,10 +533,10 @@ impl SimConfig {
             if h.layout != HandLayoutKind::Planar {
                 return Err(ConfigError::new(
                     "hand.layout",
-                    if h.layout == HandLayoutKind::StanfordJpl {
-                        "stanford_jpl"
+                    if h.layout == HandLayoutKind::Axial {
+                        "axial"
                     } else {
-                        "stanford_jpl_palm"
+                        "stanford_jpl"
                     },
                     "the rapier2d planar scene needs every joint along the bar (physics.planar_engine = \"rapier3d\" takes any hand)",
                 ));
@@ -566,7 +569,7 @@ impl SimConfig {
 #[cfg(test)]
 pub(crate) const TEST_HANDS: [(Mode, HandLayoutKind); 2] = [
     (Mode::Planar, HandLayoutKind::Planar),
-    (Mode::ThreeD, HandLayoutKind::StanfordJpl),
+    (Mode::ThreeD, HandLayoutKind::Axial),
 ];
 
 /// [`TEST_HANDS`]' configurations and the planar stand-in on rapier2d,
@@ -596,7 +599,7 @@ mod tests {
         assert_eq!(back, c);
         let three_d = SimConfig::for_mode(Mode::ThreeD);
         assert_eq!(three_d.hand.layout, HandLayoutKind::Planar);
-        let axial = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+        let axial = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::Axial);
         assert_eq!(axial.hand.finger_spacing_m, 0.012);
         assert_eq!(c.physics.dt_s, 1e-3);
         assert_eq!(c.hand.friction, [0.5; 3]);
@@ -672,9 +675,9 @@ mod tests {
         c.hand.fingertip_shape = crate::scene::FingertipShape::Point;
         assert_eq!(
             c.validate_fields().unwrap_err().to_string(),
-            "hand.fingertip_shape = point: only the stanford_jpl layouts have a point fingertip"
+            "hand.fingertip_shape = point: only the stanford_jpl and axial layouts have a point fingertip"
         );
-        c.hand.layout = HandLayoutKind::StanfordJpl;
+        c.hand.layout = HandLayoutKind::Axial;
         c.validate_fields().unwrap();
         let mut c = SimConfig::default();
         c.hand.contacts = Some(
@@ -716,7 +719,7 @@ mod tests {
         c.mode = Mode::Planar;
         c.physics.planar_engine = PlanarEngine::Rapier3d;
         c.validate_fields().unwrap();
-        let mut c = SimConfig::for_layout(Mode::Planar, HandLayoutKind::StanfordJpl);
+        let mut c = SimConfig::for_layout(Mode::Planar, HandLayoutKind::Axial);
         c.validate_fields().unwrap();
         c.physics.planar_engine = PlanarEngine::Rapier2d;
         assert_eq!(c.validate_fields().unwrap_err().field, "hand.layout");

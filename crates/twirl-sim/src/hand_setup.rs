@@ -212,7 +212,7 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
         }
         .hand()
         .map_err(|e| layout_error(&e))?,
-        HandLayoutKind::StanfordJpl => {
+        HandLayoutKind::Axial => {
             let contact_length = 0.5 * config.bar.length_m + 0.01;
             AxialHandLayout {
                 dimensions: StanfordJplDimensions {
@@ -228,15 +228,15 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
             .hand()
             .map_err(|e| layout_error(&e))?
         }
-        HandLayoutKind::StanfordJplPalm => palm_layout(config, across)
+        HandLayoutKind::StanfordJpl => palm_layout(config, across)
             .hand()
             .map_err(|e| layout_error(&e))?,
     };
 
     let elbow = match (h.elbow, h.layout) {
-        (Elbow::Flexed, _) | (Elbow::Auto, HandLayoutKind::StanfordJpl) => ElbowBranch::Flexed,
+        (Elbow::Flexed, _) | (Elbow::Auto, HandLayoutKind::Axial) => ElbowBranch::Flexed,
         (Elbow::Extended, _)
-        | (Elbow::Auto, HandLayoutKind::Planar | HandLayoutKind::StanfordJplPalm) => {
+        | (Elbow::Auto, HandLayoutKind::Planar | HandLayoutKind::StanfordJpl) => {
             ElbowBranch::Extended
         }
     };
@@ -273,7 +273,7 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
                     elbow,
                 )
                 .map_err(|e| reach_error(&e))?,
-            HandLayoutKind::StanfordJpl => {
+            HandLayoutKind::Axial => {
                 if tip.z != 0.0 {
                     return Err(ConfigError::new(
                         field(i),
@@ -288,7 +288,7 @@ pub fn hand_setup(config: &SimConfig, section: &BarSection) -> Result<HandSetup,
                 contacts[i] = flat_tip + normals[i] * r_f;
                 q
             }
-            HandLayoutKind::StanfordJplPalm => finger
+            HandLayoutKind::StanfordJpl => finger
                 .inverse_kinematics_stanford_jpl_within(
                     &tip,
                     elbow,
@@ -417,7 +417,7 @@ mod tests {
 
     #[test]
     fn a_spacing_off_the_face_or_an_offset_into_a_neighbour_is_named() {
-        for layout in [HandLayoutKind::Planar, HandLayoutKind::StanfordJpl] {
+        for layout in [HandLayoutKind::Planar, HandLayoutKind::Axial] {
             // The hexagon's faces are 23.1 mm long: 24 mm apart puts both
             // fingers past their corners.
             let mut c = SimConfig::for_layout(Mode::ThreeD, layout);
@@ -443,7 +443,7 @@ mod tests {
         // The spacing moves fingers 1 and 2's first contacts and postures
         // (the joint 1 axes are the hand's and stay put); the thumb's stay.
         let at = |spacing: f32| {
-            let mut c = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+            let mut c = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::Axial);
             c.hand.finger_spacing_m = spacing;
             setup(&c).unwrap()
         };
@@ -511,7 +511,7 @@ mod sector_tests {
     /// between two fingertips sharing a face (12 mm: 27 degrees round the
     /// 25 mm circle of the fingertips' axes).
     fn hand_at(spacing: f32) -> (SimConfig, HandSetup, f32) {
-        let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::StanfordJpl);
+        let mut config = SimConfig::for_layout(Mode::ThreeD, HandLayoutKind::Axial);
         config.hand.finger_spacing_m = spacing;
         let section = config.validate_fields().unwrap();
         let s = hand_setup(&config, &section).unwrap();

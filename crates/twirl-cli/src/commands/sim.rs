@@ -45,13 +45,13 @@ pub enum ModeArg {
 pub enum LayoutArg {
     /// Three in-plane links per finger, every joint along the bar: the stand-in that twirls.
     Planar,
-    /// The Stanford/JPL finger, its distal link lying along the bar (3d only).
-    #[value(name = "stanford-jpl")]
-    StanfordJpl,
+    /// Stanford/JPL fingers set axially, the thumb from one end of the bar with joint 1 on
+    /// its axis (3d only; turns the bar one regrasp)
+    Axial,
     /// The paper's Stanford/JPL hand: three fingers on one palm, l_f 5 cm, an 8 cm bar and
     /// joint limits (3d; holds the bar, no gait twirls on it yet)
-    #[value(name = "stanford-jpl-palm")]
-    StanfordJplPalm,
+    #[value(name = "stanford-jpl")]
+    StanfordJpl,
 }
 
 /// `--gait`: which gait drives the hand.
@@ -95,8 +95,8 @@ impl From<LayoutArg> for HandLayoutKind {
     fn from(l: LayoutArg) -> Self {
         match l {
             LayoutArg::Planar => HandLayoutKind::Planar,
+            LayoutArg::Axial => HandLayoutKind::Axial,
             LayoutArg::StanfordJpl => HandLayoutKind::StanfordJpl,
-            LayoutArg::StanfordJplPalm => HandLayoutKind::StanfordJplPalm,
         }
     }
 }
@@ -157,14 +157,16 @@ pub struct SimArgs {
     #[arg(long, value_enum)]
     pub mode: Option<ModeArg>,
     /// The fingers, with that layout's first finger spacing: planar (three in-plane links,
-    /// the stand-in that twirls) or stanford-jpl (3d only: turns the bar one regrasp, then
-    /// its contacts walk off the face) [default: planar]
+    /// the stand-in that twirls), stanford-jpl (the paper's hand on one palm, with its 8 cm
+    /// bar and joint limits; 3d only: holds the bar, no gait twirls on it yet) or axial
+    /// (Stanford/JPL fingers set along the bar's axis; 3d only: turns the bar one regrasp,
+    /// then its contacts walk off the face) [default: planar]
     #[arg(long, value_enum)]
     pub layout: Option<LayoutArg>,
     /// paper: Figure 3-3's operations, the bar turned by the roll about the next higher
     /// finger and the pusher's slip (planar layout only). sweep: all three fingers turn the
     /// bar about a fixed point with every contact sticking, not the paper's strategy
-    /// [default: paper; sweep for --layout stanford-jpl]
+    /// [default: paper; sweep for --layout stanford-jpl or axial]
     #[arg(long, value_enum)]
     pub gait: Option<GaitArg>,
     /// Which rapier runs planar mode: rapier3d (the bar locked to the plane in a 3D scene,
@@ -286,7 +288,7 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
         let defaults = SimConfig::for_layout(config.sim.mode, layout.into());
         config.sim.hand.layout = defaults.hand.layout;
         config.sim.hand.finger_spacing_m = defaults.hand.finger_spacing_m;
-        if layout == LayoutArg::StanfordJplPalm {
+        if layout == LayoutArg::StanfordJpl {
             // The layout's bar and joint ranges come with it.
             config.sim.bar.length_m = defaults.bar.length_m;
             config.sim.hand.joint_limits_deg = defaults.hand.joint_limits_deg;
@@ -294,10 +296,7 @@ pub fn configuration(args: &SimArgs) -> Result<RunConfig, CliError> {
     }
     if let Some(gait) = args.gait {
         config.gait.kind = gait.into();
-    } else if matches!(
-        args.layout,
-        Some(LayoutArg::StanfordJpl | LayoutArg::StanfordJplPalm)
-    ) {
+    } else if matches!(args.layout, Some(LayoutArg::Axial | LayoutArg::StanfordJpl)) {
         // The paper gait steers the planar fingers' spare joint; this finger has none.
         config.gait.kind = twirl_sim::GaitKind::Sweep;
     }
@@ -679,7 +678,7 @@ mod tests {
             "--mode",
             "3d",
             "--layout",
-            "stanford-jpl",
+            "axial",
             "--shape",
             "rect",
             "--mu",
@@ -697,11 +696,11 @@ mod tests {
         ])
         .unwrap();
         assert_eq!(c.sim.mode, Mode::ThreeD);
-        assert_eq!(c.sim.hand.layout, HandLayoutKind::StanfordJpl);
+        assert_eq!(c.sim.hand.layout, HandLayoutKind::Axial);
         assert_eq!(c.sim.hand.finger_spacing_m, 0.012);
         // The palm hand brings its bar, its joint limits and the sweep gait.
-        let palm = config(&["--mode", "3d", "--layout", "stanford-jpl-palm"]).unwrap();
-        assert_eq!(palm.sim.hand.layout, HandLayoutKind::StanfordJplPalm);
+        let palm = config(&["--mode", "3d", "--layout", "stanford-jpl"]).unwrap();
+        assert_eq!(palm.sim.hand.layout, HandLayoutKind::StanfordJpl);
         assert_eq!(palm.sim.bar.length_m, 0.08);
         assert!(palm.sim.hand.joint_limits_deg.is_some());
         assert_eq!(palm.gait.kind, twirl_sim::GaitKind::Sweep);

@@ -324,9 +324,10 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "sim.hand.layout",
-        "\"planar\" (three in-plane links, a stand-in that can sweep round the bar) or \
-         \"stanford_jpl\" (the Stanford/JPL finger along the bar, 3d: it turns one regrasp, \
-         then its contacts walk off the faces).",
+        "\"planar\" (three in-plane links, a stand-in that can sweep round the bar), \
+         \"stanford_jpl\" (the paper's Stanford/JPL hand on one palm, 3d: it holds the bar, \
+         no gait twirls on it yet) or \"axial\" (Stanford/JPL fingers set along the bar's \
+         axis, 3d: it turns one regrasp, then its contacts walk off the faces).",
     ),
     (
         "sim.hand.friction",
@@ -342,7 +343,7 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "sim.hand.fingertip_shape",
-        "\"line\" (the Stanford/JPL distal cylinder along the bar) or \"point\" (a ball: no twisting friction, the bar can yaw; stanford_jpl only).",
+        "\"line\" (the Stanford/JPL distal cylinder along the bar) or \"point\" (a ball: no twisting friction, the bar can yaw; stanford_jpl and axial only).",
     ),
     (
         "sim.hand.finger_spacing_m",
