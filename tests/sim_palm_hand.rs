@@ -45,9 +45,16 @@ fn the_first_grasp_lays_each_fingertip_along_the_bar_within_the_limits() {
     assert_eq!(scene.fingers_at_limit(), [false; 3]);
 }
 
+/// In both modes: planar mode (rapier3d with the bar held to the twirling
+/// plane) takes this hand as it takes any, the bar then unable to yaw.
 #[test]
 fn the_pinch_holds_the_bar_on_the_palm_hand() {
-    let config = palm();
+    for mode in [Mode::ThreeD, Mode::Planar] {
+        pinch_holds(SimConfig { mode, ..palm() });
+    }
+}
+
+fn pinch_holds(config: SimConfig) {
     let scene = Scene::new(&config).unwrap();
     let hold = PinchHold::new(scene.setup(), config.hand.layout, PinchGains::default());
     let mut sim = Simulation::new(&config, hold, FailureLimits::default()).unwrap();
@@ -58,7 +65,7 @@ fn the_pinch_holds_the_bar_on_the_palm_hand() {
     }
     assert_eq!(sim.failure(), None);
     for (f, c) in sim.scene().contacts().iter().enumerate() {
-        assert!(c.touching, "finger {f}");
+        assert!(c.touching, "{}: finger {f}", config.mode);
     }
     assert!(
         tracker.max_translation() < 1e-3,
