@@ -1,7 +1,8 @@
 //! The tendon model in the loop (`hand.tendons`): the pinch still holds
-//! the bar through tendons, tensions stay at or above the minimum, the
+//! the bar through tendons, tensions stay near the minimum or above it, the
 //! delivered torque tracks the request, motor stiction shows at low gain,
-//! and a request beyond the maximum tension is the tendon layer's error.
+//! a request beyond the maximum tension is the tendon layer's error, and
+//! the paper gait twirls through the tendons.
 
 mod support;
 
@@ -68,9 +69,10 @@ fn the_pinch_holds_the_bar_through_the_tendons() {
         assert_eq!(sim.failure(), None, "{mode}");
         // A stuck motor rests within the dead band, which the layer adds to
         // the minimum; the rotor's momentum (hand.tendons.rotor_inertia_kgm2)
-        // carries a moving one a little past it, here under 1 % of it.
+        // carries a moving one past it: under 10 % of it at the default
+        // kp of 16 (under 1 % at kp 10), every tendon still taut.
         assert!(
-            least_n >= 0.99 * tendons.min_tension_n,
+            least_n >= 0.9 * tendons.min_tension_n,
             "{mode}: {least_n} N"
         );
         assert!(
@@ -100,6 +102,27 @@ fn the_pinch_holds_the_bar_through_the_tendons() {
                 "{mode} finger {f}: {} N for {commanded} N",
                 c.normal_force
             );
+        }
+    }
+}
+
+/// The paper gait driving the hand through the tendons, at the default
+/// tension gains: six regrasps without a failure, planar and 3D, every
+/// torque within the tendons' reach (the `kp` docs give the measurement
+/// that set the gain).
+#[test]
+fn the_paper_gait_twirls_through_the_tendons() {
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let mut config = support::paper_scene(mode);
+        config.hand.tendons = Some(TendonConfig::default());
+        let mut sim = support::paper_simulation(&config, 0.05);
+        while sim.failure().is_none() && sim.regrasps().len() < 6 && sim.scene().time_s() < 20.0 {
+            sim.step();
+        }
+        assert_eq!(sim.failure(), None, "{mode}");
+        assert_eq!(sim.regrasps().len(), 6, "{mode}");
+        for r in sim.regrasps() {
+            assert!((r.rotation_deg - 60.0).abs() < 10.0, "{mode}: {r:?}");
         }
     }
 }
@@ -144,7 +167,7 @@ fn free_finger(kp: f32, request: f32) -> (f32, Simulation<Constant>) {
 fn stiction_holds_a_small_request_at_low_gain_and_high_gain_overcomes_it() {
     // 1 mN m at joint 3 moves tendons 2 and 3 by about 0.1 N: inside the
     // open-loop dead band tau_s / r_c = 0.5 N, outside the high-gain one
-    // tau_s / (r_c (1 + kp)) = 0.045 N. The delivered torque is within
+    // tau_s / (r_c (1 + kp)) = 0.029 N at the default kp. The delivered torque is within
     // the dead band of the request.
     let request = 1e-3;
     let (turned, sim) = free_finger(0.0, request);

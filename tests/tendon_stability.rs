@@ -87,11 +87,12 @@ fn the_massless_limit_is_the_first_order_formula_and_the_default_gains_sit_insid
         let formula = (1.0 + a) / (1.0 - a);
         assert!((p.stability_limit_kp(h).unwrap() - formula).abs() < 1e-3 * formula);
     }
-    // The 1 kHz defaults, with the rotor: kp = 10 under a limit near 24.
+    // The 1 kHz defaults, with the rotor: kp = 16 under a limit near 24,
+    // a gain margin of at least 1.4 (TendonConfig::kp says why this high).
     let defaults = TendonConfig::default();
     let limit = defaults.stability_limit_kp().unwrap();
     assert!(
-        defaults.kp < 0.5 * limit,
+        1.4 * defaults.kp < limit,
         "kp {} limit {limit}",
         defaults.kp
     );

@@ -33,7 +33,14 @@ pub struct TendonConfig {
     pub servo_period_s: f32,
     /// Proportional gain of the tension PD, N per N. High, as the paper
     /// sets it against motor stiction: the stiction dead band in tension is
-    /// `stiction_nm / (capstan_radius_m (1 + kp))`.
+    /// `stiction_nm / (capstan_radius_m (1 + kp))`. 16 by default, two
+    /// thirds of the loop's stability limit at the 1 ms period (23.7, a
+    /// gain margin of 1.5): with the paper gait driving through the
+    /// tendons, at 0.2 mm placement error, 20 trials each, kp 10 made a
+    /// median of 1 regrasp planar and 4 in 3D before a failure (the
+    /// servo's torques, tracked late, ring against the contacts until a
+    /// tension passes its limit), kp 16 a median of 11, the 30 s run's
+    /// end; `tests/sim_tendons.rs` holds the default run to it.
     pub kp: f32,
     /// Derivative gain, s. Small: at a 1 ms period kd_s / dt multiplies
     /// the step-to-step change of the error.
@@ -74,7 +81,7 @@ impl Default for TendonConfig {
             min_tension_n: limits.min_n,
             max_tension_n: limits.max_n,
             servo_period_s: 1e-3,
-            kp: 10.0,
+            kp: 16.0,
             kd_s: 1e-4,
             capstan_radius_m: 0.006,
             max_motor_torque_nm: 0.5,
