@@ -1,6 +1,7 @@
 //! SVG plots of a [`Report`], one file per swept column: the success rate, the
-//! half-revolutions (median bar, quartiles as a line) and the failure modes stacked, each
-//! against the column's values or bins.
+//! half-revolutions (median bar, quartiles as a line), the bar's net displacement per
+//! revolution (median) and the failure modes stacked, each against the column's values or
+//! bins.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -73,7 +74,7 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
     let mut svg = String::new();
     {
         let root =
-            SVGBackend::with_string(&mut svg, (WIDTH, 3 * PANEL_HEIGHT + 40)).into_drawing_area();
+            SVGBackend::with_string(&mut svg, (WIDTH, 4 * PANEL_HEIGHT + 40)).into_drawing_area();
         root.fill(&WHITE).map_err(drawing)?;
         let root = root
             .titled(
@@ -84,7 +85,7 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
                 ("sans-serif", 20),
             )
             .map_err(drawing)?;
-        let panels = root.split_evenly((3, 1));
+        let panels = root.split_evenly((4, 1));
         let bar = |i: i32, lo: f64, hi: f64, colour: RGBColor| {
             Rectangle::new(
                 [(SegmentValue::Exact(i), lo), (end(i), hi)],
@@ -151,7 +152,36 @@ pub fn render(report: &Report, column: &ColumnReport) -> Result<String, String> 
         }))
         .map_err(drawing)?;
 
-        let mut modes = ChartBuilder::on(&panels[2])
+        // The paper: "the net displacement should be zero after 1 full revolution", and
+        // unequal friction makes it grow.
+        let most = column
+            .bins
+            .iter()
+            .filter_map(|b| b.median_displacement_mm)
+            .fold(1.0, f64::max)
+            * 1.1;
+        let mut moved = ChartBuilder::on(&panels[2])
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0..last).into_segmented(), 0.0..most)
+            .map_err(drawing)?;
+        moved
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_label_formatter(&label)
+            .y_desc("displacement per rev., mm (median)")
+            .draw()
+            .map_err(drawing)?;
+        moved
+            .draw_series(
+                column.bins.iter().enumerate().filter_map(|(i, b)| {
+                    b.median_displacement_mm.map(|d| bar(i as i32, 0.0, d, BAR))
+                }),
+            )
+            .map_err(drawing)?;
+
+        let mut modes = ChartBuilder::on(&panels[3])
             .margin(10)
             .x_label_area_size(48)
             .y_label_area_size(60)
@@ -260,6 +290,48 @@ mod tests {
             })
             .collect();
         Report::new(&spec, rows.len() as u64, &rows)
+    }
+
+    #[test]
+    fn each_value_has_its_median_displacement_per_revolution() {
+        let mut report_rows = report(&["0.05", "0.1"]);
+        assert_eq!(report_rows.columns[0].bins[0].median_displacement_mm, None);
+        // Rebuilt with two trials a value: 1 and 3 mm at 0.05, one trial without a
+        // revolution and 4 mm at 0.1.
+        let spec = Spec::parse(
+            "[sweep]\nrepeats = 2\n[[param]]\nfield = \"sim.bar.mass_kg\"\nvalues = [0.05, 0.1]\n",
+            "s.toml",
+            Path::new("."),
+        )
+        .unwrap();
+        let moved = [Some(1.0), Some(3.0), None, Some(4.0)];
+        let rows: Vec<Row> = moved
+            .iter()
+            .enumerate()
+            .map(|(i, &d)| Row {
+                trial: i as u64,
+                seed: 1,
+                values: vec![["0.05", "0.1"][i / 2].to_string()],
+                outcome: Outcome {
+                    regrasps_completed: 6,
+                    half_revolutions: 2,
+                    censored: true,
+                    rotation_deg: 360.0,
+                    translation_per_revolution_mm: d,
+                    failure: None,
+                    failure_time_s: None,
+                    failure_detail: None,
+                    sim_seconds: 9.0,
+                    wall_seconds: 1.0,
+                },
+            })
+            .collect();
+        report_rows = Report::new(&spec, 4, &rows);
+        let bins = &report_rows.columns[0].bins;
+        assert_eq!(bins[0].median_displacement_mm, Some(2.0));
+        assert_eq!(bins[1].median_displacement_mm, Some(4.0));
+        let svg = render(&report_rows, &report_rows.columns[0]).unwrap();
+        assert!(svg.contains("displacement per rev., mm (median)"));
     }
 
     /// The right edges of the bars of `colour` and of the mesh lines, pixels.

@@ -23,6 +23,9 @@ pub struct BinReport {
     pub median_half_revolutions: Option<f64>,
     /// Lower and upper quartile of the half-revolutions.
     pub quartiles: Option<(f64, f64)>,
+    /// Median of the bar's net displacement per revolution, mm, over the
+    /// trials that made a revolution (`None` if none did).
+    pub median_displacement_mm: Option<f64>,
     /// Failures by mode.
     pub failures: BTreeMap<String, usize>,
 }
@@ -76,12 +79,24 @@ fn bin_report(bin: Bin, rows: &[&Row]) -> BinReport {
             *failures.entry(mode.clone()).or_insert(0) += 1;
         }
     }
+    let mut displacement: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| r.outcome.translation_per_revolution_mm)
+        .filter(|d| d.is_finite())
+        .collect();
+    displacement.sort_unstable_by(f64::total_cmp);
+    let median_displacement_mm = match displacement.len() {
+        0 => None,
+        n if n % 2 == 1 => Some(displacement[n / 2]),
+        n => Some(0.5 * (displacement[n / 2 - 1] + displacement[n / 2])),
+    };
     BinReport {
         bin,
         trials: rows.len(),
         censored: rows.iter().filter(|r| r.outcome.censored).count(),
         median_half_revolutions: quantile(&half, 0.5),
         quartiles: quantile(&half, 0.25).zip(quantile(&half, 0.75)),
+        median_displacement_mm,
         failures,
     }
 }
