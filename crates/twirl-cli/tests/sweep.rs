@@ -456,13 +456,19 @@ fn the_example_is_documented_and_plans() {
 #[test]
 fn every_shipped_robustness_spec_plans() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/robustness");
-    let mut specs: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|entry| entry.unwrap().path())
+    let list = |dir: &Path| -> Vec<PathBuf> {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .map(|entry| entry.unwrap().path())
+            .collect()
+    };
+    let mut specs: Vec<PathBuf> = list(&dir)
+        .into_iter()
+        .flat_map(|p| if p.is_dir() { list(&p) } else { vec![p] })
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     specs.sort();
-    assert!(specs.len() >= 8, "{specs:?}");
+    assert!(specs.len() >= 14, "{specs:?}");
     for path in specs {
         let spec = Spec::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let plan = twirl_cli::sweep::plan::plan(&spec)
