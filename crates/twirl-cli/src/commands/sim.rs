@@ -46,10 +46,10 @@ pub enum LayoutArg {
     /// Three in-plane links per finger, every joint along the bar: the stand-in that twirls.
     Planar,
     /// Stanford/JPL fingers set axially, the thumb from one end of the bar with joint 1 on
-    /// its axis (3d only; turns the bar one regrasp)
+    /// its axis (made for 3d; turns the bar one regrasp)
     Axial,
     /// The paper's Stanford/JPL hand: three fingers on one palm, l_f 5 cm, an 8 cm bar and
-    /// joint limits (3d; holds the bar, no gait twirls on it yet)
+    /// joint limits (made for 3d; holds the bar, no gait twirls on it yet)
     #[value(name = "stanford-jpl")]
     StanfordJpl,
 }
@@ -158,9 +158,10 @@ pub struct SimArgs {
     pub mode: Option<ModeArg>,
     /// The fingers, with that layout's first finger spacing: planar (three in-plane links,
     /// the stand-in that twirls), stanford-jpl (the paper's hand on one palm, with its 8 cm
-    /// bar and joint limits; 3d only: holds the bar, no gait twirls on it yet) or axial
-    /// (Stanford/JPL fingers set along the bar's axis; 3d only: turns the bar one regrasp,
-    /// then its contacts walk off the face) [default: planar]
+    /// bar and joint limits: holds the bar, no gait twirls on it yet) or axial (Stanford/JPL
+    /// fingers set along the bar's axis: turns the bar one regrasp, then its contacts walk
+    /// off the face); both are made for 3d, and planar mode on rapier3d takes them
+    /// [default: planar]
     #[arg(long, value_enum)]
     pub layout: Option<LayoutArg>,
     /// paper: Figure 3-3's operations, the bar turned by the roll about the next higher
