@@ -77,6 +77,18 @@
 //!   forward without adding knowledge of it.
 //! - **No finger on a face**: everything is held.
 //!
+//! # What a fingertip tactile sensor adds
+//!
+//! Where the fingertip is touched does not move any constraint above: a
+//! round fingertip's centre is r_f from its face wherever on the fingertip
+//! the contact sits, and the contact's place on the *face* (what the
+//! position along the faces needs) is on the bar's surface, which no
+//! fingertip sensor sees. What tactile sensing does give the estimator is
+//! whether a finger touches at all: the simulator's controller anchors a
+//! landing finger only once its sensor feels the bar (twirl-sim's
+//! `gait.tactile.estimate_on_touch`), so a fingertip hovering just off its
+//! face after an open-loop landing is never taken for a contact.
+//!
 //! [`PoseEstimate::error_against`] splits an estimate's error against a
 //! true pose into the angle, the across and the along parts, so that a
 //! run's report can bound the observable error and show the drift apart.
