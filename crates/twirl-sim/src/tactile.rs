@@ -56,7 +56,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
-use twirl_core::finger::FingerKinematics;
+use twirl_core::finger::{FingerKinematics, KinematicsError};
 use twirl_servo::force_servo::ContactLocation;
 
 use crate::config::HandLayoutKind;
@@ -236,18 +236,18 @@ impl FingertipFrame {
 impl FingertipFrame {
     /// Eq 22's J' for a sensed contact: the contact point of `location`
     /// on this fingertip, and `d point / d q` with the point fixed on the
-    /// distal link (column i: `axis_i x (point - joint_i)`), for a finger
-    /// at posture `kinematics` (the frame's own posture). What the servo
-    /// puts in J^T instead of its assumed contact's Jacobian.
+    /// distal link (twirl-core's [`FingerKinematics::at_contact_point`]),
+    /// for a finger at posture `kinematics` (the frame's own posture). What
+    /// the servo puts in J^T instead of its assumed contact's Jacobian.
+    ///
+    /// Errors: a point or Jacobian that is not finite.
     pub fn contact_jacobian(
         &self,
         kinematics: &FingerKinematics,
         location: &ContactLocation,
-    ) -> (Vector3<f32>, Matrix3<f32>) {
-        let point = self.point(location);
-        let columns = [0, 1, 2]
-            .map(|i| kinematics.joint_axes[i].cross(&(point - kinematics.joint_positions[i])));
-        (point, Matrix3::from_columns(&columns))
+    ) -> Result<(Vector3<f32>, Matrix3<f32>), KinematicsError> {
+        let at = kinematics.at_contact_point(&self.point(location))?;
+        Ok((at.tip, at.jacobian))
     }
 }
 

@@ -96,8 +96,6 @@ pub struct TwirlController {
     pose: Option<PoseTracking>,
     /// The fingertips' cylinder, where a tactile report is placed.
     tip_cylinder: TipCylinder,
-    /// r_f of each finger, m.
-    fingertip_radii: [f32; 3],
     /// What the tactile reports are used for, when there are any.
     tactile_uses: TactileUses,
 }
@@ -255,7 +253,6 @@ impl TwirlController {
             paper: None,
             pose: None,
             tip_cylinder,
-            fingertip_radii: setup.geometry.fingers.map(|f| f.fingertip_radius),
             tactile_uses: TactileUses::default(),
         })
     }
@@ -369,12 +366,13 @@ impl TwirlController {
         let Some(report) = sensors.tactile.filter(|_| self.tactile_uses.servo_contact) else {
             return [None; 3];
         };
+        let fingers = &self.servo.hand().fingers;
         [0, 1, 2].map(|f| {
             let location = report.contacts[f]?;
             let frame = FingertipFrame::from_kinematics(
                 &pose.kinematics[f],
                 self.tip_cylinder,
-                self.fingertip_radii[f],
+                fingers[f].fingertip_radius,
             );
             Some(frame.point(&location))
         })

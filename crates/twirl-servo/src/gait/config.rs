@@ -3,9 +3,8 @@
 use core::f32::consts::{FRAC_PI_3, PI};
 
 use nalgebra::Rotation3;
-use twirl_core::finite::{NotFinite, check_entries};
 
-use super::error::{GaitError, refuse_config_if};
+use super::error::{GaitError, check_shared, refuse_config_if};
 use super::roles::{FixedFinger, Roles};
 
 /// sqrt 3: a hexagon's circumradius is its across-flats size over this.
@@ -235,17 +234,11 @@ impl GaitConfig {
             "travel_rise_fraction",
             self.travel_rise_fraction,
         )?;
-        refuse_config_if(
-            self.land_min_time_s > self.land_max_time_s,
-            "land_min_time_s",
+        check_shared(
             self.land_min_time_s,
-        )?;
-        refuse_config_if(
-            !self.first_roles.is_permutation(),
-            "first_roles.h",
-            self.first_roles.h as f32,
-        )?;
-        check_entries("orientation", self.orientation.matrix().iter())
-            .map_err(|NotFinite { field, value }| GaitError::Config { field, value })
+            self.land_max_time_s,
+            &self.first_roles,
+            &self.orientation,
+        )
     }
 }

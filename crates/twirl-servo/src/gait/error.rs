@@ -2,7 +2,11 @@
 
 use core::fmt;
 
+use nalgebra::Rotation3;
+use twirl_core::finite::{NotFinite, check_entries};
 use twirl_core::spherical::SphericalError;
+
+use super::roles::Roles;
 
 /// Why the gait refused a configuration or a tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +39,29 @@ pub enum GaitError {
         /// What is wrong with its set point.
         source: SphericalError,
     },
+}
+
+/// The checks both gaits' configurations share: the least landing time
+/// within the most, the first roles a permutation of the fingers, a finite
+/// orientation.
+pub(super) fn check_shared(
+    land_min_time_s: f32,
+    land_max_time_s: f32,
+    first_roles: &Roles,
+    orientation: &Rotation3<f32>,
+) -> Result<(), GaitError> {
+    refuse_config_if(
+        land_min_time_s > land_max_time_s,
+        "land_min_time_s",
+        land_min_time_s,
+    )?;
+    refuse_config_if(
+        !first_roles.is_permutation(),
+        "first_roles.h",
+        first_roles.h as f32,
+    )?;
+    check_entries("orientation", orientation.matrix().iter())
+        .map_err(|NotFinite { field, value }| GaitError::Config { field, value })
 }
 
 /// The configuration error naming `field` and its `value` when `refused`.

@@ -8,10 +8,9 @@
 use core::f32::consts::FRAC_PI_3;
 
 use nalgebra::Rotation3;
-use twirl_core::finite::{NotFinite, check_entries};
 
 use super::config::TwirlDirection;
-use super::error::{GaitError, refuse_config_if};
+use super::error::{GaitError, check_shared, refuse_config_if};
 use super::roles::Roles;
 
 /// The paper gait's configuration. Distances m, forces N, stiffness N/m,
@@ -309,17 +308,11 @@ impl PaperConfig {
             "expected_slip_rad",
             self.expected_slip_rad,
         )?;
-        refuse_config_if(
-            self.land_min_time_s > self.land_max_time_s,
-            "land_min_time_s",
+        check_shared(
             self.land_min_time_s,
-        )?;
-        refuse_config_if(
-            !self.first_roles.is_permutation(),
-            "first_roles.h",
-            self.first_roles.h as f32,
-        )?;
-        check_entries("orientation", self.orientation.matrix().iter())
-            .map_err(|NotFinite { field, value }| GaitError::Config { field, value })
+            self.land_max_time_s,
+            &self.first_roles,
+            &self.orientation,
+        )
     }
 }

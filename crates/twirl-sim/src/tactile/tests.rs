@@ -326,7 +326,7 @@ fn the_sensed_contacts_jacobian_is_eq_22s_and_removes_the_force_error() {
         .sample(0.0, &[contact; 3], &[Some(frame); 3])
         .contacts[0]
         .unwrap();
-    let (point, jacobian) = frame.contact_jacobian(&k, &sensed);
+    let (point, jacobian) = frame.contact_jacobian(&k, &sensed).unwrap();
     let core = twirl_core::contact::ContactLocation::on_fingertip(
         &finger,
         truth.length_m,
