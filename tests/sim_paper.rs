@@ -97,6 +97,16 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
         .filter(|r| r.slipped_finger == Some(pusher_of(r.index)))
         .count();
     assert!(pusher_slid >= 9, "{:?}", s.regrasps);
+    // Eq 13 with the fingertips' radius (F1r along the line between the
+    // centres, the bar turning about the fixed finger's centre): once the
+    // first revolution's transient is over (regrasp 6 on) every slip has a
+    // prediction and turns the bar within max(1 degree, 30 %) of it.
+    for r in s.regrasps.iter().filter(|r| r.index >= 6) {
+        let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
+        let off = (r.slip_phase_rotation_deg - beta).abs();
+        assert!(off <= (0.3 * beta.abs()).max(1.0), "{r:?}");
+        assert!(r.predicted_slide_m.is_some(), "{r:?}");
+    }
 }
 
 #[test]

@@ -93,10 +93,11 @@ proptest! {
                 }
             }
         }
-        let model = <[FaceContact; 3]>::try_from(faces)
-            .ok()
-            .and_then(|grasp| SlipRotationModel::new(&grasp, &load).ok());
-        if let Some(model) = model {
+        let grasp = <[FaceContact; 3]>::try_from(faces).ok();
+        let models = [0.0, 0.005].map(|r_f| {
+            grasp.and_then(|g| SlipRotationModel::rounded(&g, &load, r_f).ok())
+        });
+        for model in models.into_iter().flatten() {
             let (lo, hi) = model.beta_limits();
             prop_assert!(!lo.is_nan() && !hi.is_nan());
             prop_assert!(model.slip_distance(beta).is_ok_and(f32::is_finite) || model.at(beta).is_err());
@@ -104,7 +105,7 @@ proptest! {
                 prop_assert!(finite2(r.finger1_contact) && r.slip_distance.is_finite());
             }
             if let Ok(r) = model.predict() {
-                prop_assert!(r.beta.is_finite() && finite2(r.finger1_contact) && r.slip_distance.is_finite());
+                prop_assert!(r.beta.is_finite() && finite2(r.finger1_contact) && r.slip_distance.is_finite() && r.slide.is_finite());
             }
             for r in rotation_sweep(&model, beta, 3).flatten() {
                 prop_assert!(finite2(r.finger1_contact));

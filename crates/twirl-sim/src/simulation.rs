@@ -22,7 +22,7 @@ use std::time::Instant;
 
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
-use twirl_core::statics::{FaceContact, GraspLoad, predict_slip_rotation};
+use twirl_core::statics::{FaceContact, GraspLoad, SlipRotationModel};
 
 use twirl_servo::pose_estimate::PoseEstimate;
 
@@ -113,6 +113,11 @@ pub struct RegraspRecord {
     /// Eq 13's prediction for the slip phase, degrees, or why there is
     /// none.
     pub predicted_slip_rotation_deg: Result<f32, String>,
+    /// Eq 13's slide of the pusher on its face for that rotation, less
+    /// what its fingertip rolls (`RotatedGrasp::slide`), m (`None` with no
+    /// prediction).
+    #[serde(default)]
+    pub predicted_slide_m: Option<f32>,
     /// Section 2's labels in the slip phase, if it had one.
     pub labels: Option<SlipLabels>,
     /// How far each fingertip slid on the bar during the slip phase, m.
@@ -190,7 +195,8 @@ struct Open {
     slip_rotation: f64,
     roll_rotation: f64,
     last_rotation: f64,
-    prediction: Result<f32, String>,
+    /// Eq 13's rotation (degrees) and slide (m), or why there is none.
+    prediction: Result<(f32, f32), String>,
     labels: Option<SlipLabels>,
     slide_m: [f32; 3],
     awaiting_contact: bool,
@@ -441,7 +447,8 @@ impl<C: HandController> Simulation<C> {
             roll_rotation_deg: o.roll_rotation.to_degrees(),
             other_rotation_deg: (rotation - o.start_rotation - o.slip_rotation - o.roll_rotation)
                 .to_degrees(),
-            predicted_slip_rotation_deg: o.prediction.clone(),
+            predicted_slip_rotation_deg: o.prediction.clone().map(|(deg, _)| deg),
+            predicted_slide_m: o.prediction.as_ref().ok().map(|&(_, slide)| slide),
             labels: o.labels,
             slide_m: o.slide_m,
             slipped_finger,
@@ -470,13 +477,15 @@ impl<C: HandController> Simulation<C> {
 
     /// Eq 13 for the grasp as it stands now, in the bar's frame: the
     /// contacts measured, the load commanded when the controller says
-    /// (else measured).
+    /// (else measured), the fingertips' true radius (the rounded model:
+    /// F1r along the line between fingertip centres, the bar turning about
+    /// the fixed finger's centre). Rotation in degrees, slide in m.
     fn predict(
         &self,
         labels: SlipLabels,
         contacts: &[FingerContact; 3],
         commanded: Option<CommandedLoad>,
-    ) -> Result<f32, String> {
+    ) -> Result<(f32, f32), String> {
         let pose = self.scene.bar_pose();
         let inverse = pose.rotation.inverse();
         let to_bar = |p: &Vector3<f32>| {
@@ -532,8 +541,10 @@ impl<C: HandController> Simulation<C> {
                 }
             }
         };
-        predict_slip_rotation(&grasp, &load)
-            .map(|r| r.beta.to_degrees())
+        let r_f = self.scene.config().hand.fingertip_radius_m;
+        SlipRotationModel::rounded(&grasp, &load, r_f)
+            .and_then(|model| model.predict())
+            .map(|r| (r.beta.to_degrees(), r.slide.abs()))
             .map_err(|e| format!("{e:?}"))
     }
 

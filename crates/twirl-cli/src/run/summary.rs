@@ -14,19 +14,31 @@ pub struct RegraspSummary {
     pub index: u32,
     /// Rotation of the bar over the regrasp, degrees.
     pub rotation_deg: f64,
-    /// Rotation during its slip phase (section 2's three-finger grasp), degrees.
+    /// Rotation during its slip phase (section 2's three-finger grasp), degrees: the
+    /// Figure 2-3 slip. The same as `measured_slip_deg`.
+    pub slip_deg: f64,
+    /// Rotation during its slip phase, degrees (the name the top level's list keeps).
     pub measured_slip_deg: f64,
-    /// Eq 13's prediction for that phase, degrees (`null` if it had none).
+    /// Eq 13's prediction for that phase, degrees; left out when there is none, with
+    /// `no_prediction_because` in its place.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub predicted_slip_deg: Option<f64>,
+    /// Eq 13's slide of the pusher for the predicted rotation, less what its fingertip
+    /// rolls, mm; left out with the prediction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicted_slide_mm: Option<f64>,
     /// Why there is no prediction, when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub no_prediction_because: Option<String>,
-    /// The finger that slid most in the slip phase (0 is the thumb), if any slid.
+    /// The finger that slid most in the slip phase (0 is the thumb); left out if none slid.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub slipped_finger: Option<usize>,
     /// Rotation during the roll about the next higher finger, degrees (0 for the sweep).
     pub roll_deg: f64,
     /// The rest of the rotation (lift, landing; the sweep gait's sweep), degrees.
     pub other_deg: f64,
-    /// The pusher of the slip phase (section 2's finger 1), if it had one.
+    /// The pusher of the slip phase (section 2's finger 1); left out if it had none.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub pusher: Option<usize>,
     /// How far each fingertip slid on the bar in the slip phase, mm.
     pub slide_mm: [f64; 3],
@@ -143,7 +155,9 @@ impl RunSummary {
             .map(|r| RegraspSummary {
                 index: r.index,
                 rotation_deg: r.rotation_deg,
+                slip_deg: r.slip_phase_rotation_deg,
                 measured_slip_deg: r.slip_phase_rotation_deg,
+                predicted_slide_mm: r.predicted_slide_m.map(|m| f64::from(m) * 1e3),
                 predicted_slip_deg: r
                     .predicted_slip_rotation_deg
                     .as_ref()
@@ -218,22 +232,32 @@ impl fmt::Display for RunSummary {
         if !self.regrasps.is_empty() {
             writeln!(
                 f,
-                "regrasp  rotation   roll       slip phase  eq 13      other      slipped"
+                "regrasp  rotation   roll       slip phase  eq 13      other      slipped    \
+                 slide    eq 13"
             )?;
             for r in &self.regrasps {
                 let predicted = r
                     .predicted_slip_deg
                     .map_or_else(|| "none*".to_owned(), |d| format!("{d:.1} deg"));
+                // The pusher's slide beside eq 13's: the finger the paper says slips.
+                let slide = r
+                    .pusher
+                    .map_or_else(|| "-".to_owned(), |p| format!("{:.1} mm", r.slide_mm[p]));
+                let predicted_slide = r
+                    .predicted_slide_mm
+                    .map_or_else(|| "-".to_owned(), |d| format!("{d:.1} mm"));
                 writeln!(
                     f,
-                    "{:<8} {:<10} {:<10} {:<11} {:<10} {:<10} {}",
+                    "{:<8} {:<10} {:<10} {:<11} {:<10} {:<10} {:<10} {:<8} {}",
                     r.index,
                     format!("{:.1} deg", r.rotation_deg),
                     format!("{:.1} deg", r.roll_deg),
                     format!("{:.1} deg", r.measured_slip_deg),
                     predicted,
                     format!("{:.1} deg", r.other_deg),
-                    finger(r.slipped_finger)
+                    finger(r.slipped_finger),
+                    slide,
+                    predicted_slide
                 )?;
             }
             if self.regrasps.iter().any(|r| r.predicted_slip_deg.is_none()) {

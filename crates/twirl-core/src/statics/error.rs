@@ -52,6 +52,13 @@ pub enum StaticsError {
         /// Their distance (m).
         distance: f32,
     },
+    /// The direction given for F1r is not a finite vector of non-zero length,
+    /// or it points less than [`MIN_PUSH_COSINE`](super::MIN_PUSH_COSINE)
+    /// toward finger 2.
+    PushLineInvalid {
+        /// The direction as given.
+        direction: [f32; 2],
+    },
     /// Finger 2 is not on the inner side of finger 1's face line (r_o <= 0),
     /// so the polar form of eqs 5-9 does not exist.
     PivotNotOpposite {
@@ -118,6 +125,10 @@ impl fmt::Display for StaticsError {
                 f,
                 "distance between fingers 1 and 2 = {distance} m: they must be at least \
                  {MIN_FINGER_SEPARATION} m apart"
+            ),
+            Self::PushLineInvalid { direction: [x, y] } => write!(
+                f,
+                "push = [{x}, {y}]: F1r's direction must be finite, non-zero and point toward finger 2"
             ),
             Self::PivotNotOpposite { r_o } => write!(
                 f,

@@ -46,13 +46,83 @@ pub fn solve_grasp(
     load: &GraspLoad,
 ) -> Result<GraspSolution, StaticsError> {
     load.validate()?;
+    let distance = separation(contacts)?;
+    let r1 = (contacts[0].position() - contacts[1].position()) / distance;
+    solve(contacts, load, r1, distance)
+}
+
+/// Eqs. 1-4 with F1r along a given line: `push` is the direction of F1r
+/// (from finger 1 toward the point its servo pushes at), which for
+/// fingertips of radius r_f is the line between the fingertip centres, not
+/// the contacts (see [`SlipRotationModel::rounded`](super::SlipRotationModel::rounded)).
+/// `F1 = F1r push + F1theta theta_1`, `theta_1` being `-push` turned +90
+/// degrees; [`solve_grasp`] is the case `push = -r_1`.
+///
+/// # Errors
+/// Those of [`solve_grasp`], and [`StaticsError::PushLineInvalid`] when
+/// `push` is not a finite vector of non-zero length or points less than
+/// [`MIN_PUSH_COSINE`] toward finger 2.
+///
+/// ```
+/// use nalgebra::Vector2;
+/// use twirl_core::statics::{Contact, GraspLoad, solve_grasp, solve_grasp_along};
+///
+/// let c = |x, y, ny| Contact::new(Vector2::new(x, y), Vector2::new(0.0, ny), 0.4).unwrap();
+/// let contacts = [c(0.01, 0.025, -1.0), c(0.0, 0.0, 1.0), c(0.03, 0.025, -1.0)];
+/// let load = GraspLoad { f1r: 2.0, f3: Vector2::new(0.2, -0.8) };
+/// let along_contacts = contacts[1].position() - contacts[0].position();
+/// let a = solve_grasp_along(&contacts, &load, along_contacts)?;
+/// let b = solve_grasp(&contacts, &load)?;
+/// assert!((a.fingers[1].force - b.fingers[1].force).norm() < 1e-5);
+/// # Ok::<(), twirl_core::statics::StaticsError>(())
+/// ```
+pub fn solve_grasp_along(
+    contacts: &[Contact; 3],
+    load: &GraspLoad,
+    push: Vector2<f32>,
+) -> Result<GraspSolution, StaticsError> {
+    load.validate()?;
+    let distance = separation(contacts)?;
+    let norm = length(push);
+    if !(all_finite(&push) && norm > 0.0 && norm.is_finite()) {
+        return Err(StaticsError::PushLineInvalid {
+            direction: [push.x, push.y],
+        });
+    }
+    let r1 = -push / norm;
+    let line = (contacts[0].position() - contacts[1].position()) / distance;
+    if !(line.dot(&r1) >= MIN_PUSH_COSINE) {
+        return Err(StaticsError::PushLineInvalid {
+            direction: [push.x, push.y],
+        });
+    }
+    solve(contacts, load, r1, distance)
+}
+
+/// The least cosine between F1r's line and the line from finger 2 to finger
+/// 1 that [`solve_grasp_along`] accepts: nearer perpendicular, F1theta has
+/// almost no moment about finger 2 and the system is ill-conditioned.
+pub const MIN_PUSH_COSINE: f32 = 0.1;
+
+/// The distance between fingers 1 and 2, refused below [`MIN_FINGER_SEPARATION`].
+fn separation(contacts: &[Contact; 3]) -> Result<f32, StaticsError> {
+    let distance = length(contacts[0].position() - contacts[1].position());
+    if distance >= MIN_FINGER_SEPARATION {
+        Ok(distance)
+    } else {
+        Err(StaticsError::FingersCoincide { distance })
+    }
+}
+
+/// The 3x3 system with F1r along `-r1` (unit), lengths scaled by `distance`.
+fn solve(
+    contacts: &[Contact; 3],
+    load: &GraspLoad,
+    r1: Vector2<f32>,
+    distance: f32,
+) -> Result<GraspSolution, StaticsError> {
     let [c1, c2, c3] = contacts;
     let (p1, p2, p3) = (c1.position(), c2.position(), c3.position());
-    let distance = length(p1 - p2);
-    if !(distance >= MIN_FINGER_SEPARATION) {
-        return Err(StaticsError::FingersCoincide { distance });
-    }
-    let r1 = (p1 - p2) / distance;
     let theta1 = perp(r1);
     let applied = -load.f1r * r1;
 
@@ -75,8 +145,9 @@ pub fn solve_grasp(
         -(applied.y + load.f3.y),
         -(cross(q1, applied) + cross(q3, load.f3)),
     );
-    // With lengths scaled by the finger 1-2 distance the determinant is 1:
-    // LU fails only on non-finite entries, i.e. overflow.
+    // With lengths scaled by the finger 1-2 distance the determinant is the
+    // cosine between r1 and the contacts' line (1 for solve_grasp), which
+    // the public callers keep away from 0: LU fails only on overflow.
     let x = a.lu().solve(&b).ok_or(StaticsError::Overflow)?;
     let f1_theta = x[0];
     let f1 = applied + f1_theta * theta1;

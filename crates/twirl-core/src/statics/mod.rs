@@ -58,7 +58,7 @@ pub use contact::{
 pub use error::StaticsError;
 pub use face::{Face, FaceContact, MIN_FACE_LENGTH};
 pub use grasp::{Finger, FingerForce, GraspLoad, GraspSolution};
-pub use grasp_solve::{MIN_FINGER_SEPARATION, solve_grasp};
+pub use grasp_solve::{MIN_FINGER_SEPARATION, MIN_PUSH_COSINE, solve_grasp, solve_grasp_along};
 pub use slip_rotation::{
     RotatedGrasp, SCAN_STEP, SlipRotationError, SlipRotationModel, predict_slip_rotation,
 };

@@ -27,6 +27,16 @@
 //! moment about finger 2 vanishes (F1theta = 0). twirl uses the geometric
 //! angle, which is what the distance along the face is.
 //!
+//! Fingertips of radius r_f ([`SlipRotationModel::rounded`]): the servo
+//! pushes finger 1's fingertip centre toward finger 2's, so F1r's line joins
+//! the centres, and finger 2's fingertip turns with the object, which turns
+//! about that centre. The same construction then runs on the centres: `r_o`
+//! from the pivot centre to face 1's line moved r_f outward, `alpha1` the
+//! centre line's angle, finger 1's contact r_f inside its centre, and the
+//! statics solved with F1r along the centre line ([`solve_grasp_along`]).
+//! Its slide on the face is eq 13's move less the roll `r_f beta` of a
+//! fingertip that keeps its world orientation ([`RotatedGrasp::slide`]).
+//!
 //! The prediction fails when finger 1's contact reaches the end of its face
 //! first (the only contact that moves on the object), or when finger 2 or
 //! finger 1 leaves its cone the wrong way (slips or separates) on the way.
@@ -39,9 +49,9 @@ use core::fmt;
 
 use nalgebra::Vector2;
 
-use super::planar::rotate;
+use super::planar::{angle_between, rotate};
 use super::{
-    ContactState, FaceContact, Finger, GraspLoad, GraspSolution, StaticsError, solve_grasp,
+    ContactState, FaceContact, Finger, GraspLoad, GraspSolution, StaticsError, solve_grasp_along,
 };
 
 /// The largest step (rad) of the scan for the stopping angle; the crossing
@@ -53,6 +63,11 @@ pub const SCAN_STEP: f32 = 0.25 * core::f32::consts::PI / 180.0;
 pub enum SlipRotationError {
     /// The grasp itself is invalid.
     Statics(StaticsError),
+    /// The fingertip radius is negative or not finite (m).
+    FingertipRadiusInvalid {
+        /// The radius as given (m).
+        radius_m: f32,
+    },
     /// Finger 1 does not slip at `beta = 0`: there is no Figure 2-3 rotation.
     Finger1DoesNotSlip {
         /// Finger 1's state at the start.
@@ -93,6 +108,10 @@ impl fmt::Display for SlipRotationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Self::Statics(e) => e.fmt(f),
+            Self::FingertipRadiusInvalid { radius_m } => write!(
+                f,
+                "fingertip radius = {radius_m} m: it must be finite and >= 0"
+            ),
             Self::Finger1DoesNotSlip { state } => write!(
                 f,
                 "finger 1 state = {}: it must slip for a rotation about finger 2",
@@ -134,6 +153,11 @@ pub struct RotatedGrasp {
     pub finger1_contact: Vector2<f32>,
     /// Eq. 13: how far finger 1's contact has moved along `t_1` (m, signed).
     pub slip_distance: f32,
+    /// How far finger 1 has slid along `t_1` (m, signed): eq 13's move less
+    /// the part its fingertip rolls, `r_f beta`, for a fingertip that keeps
+    /// its orientation in the world while the object turns (twirl's gait
+    /// holds the pusher's distal link so). Equal to `slip_distance` at r_f = 0.
+    pub slide: f32,
     /// The forces at this `beta` (N).
     pub solution: GraspSolution,
 }
@@ -143,41 +167,98 @@ pub struct RotatedGrasp {
 pub struct SlipRotationModel {
     grasp: [FaceContact; 3],
     load: GraspLoad,
-    /// Unit direction of F1r (from finger 1 toward finger 2) at `beta = 0`.
+    /// Unit direction of F1r (from finger 1 toward the pivot point) at `beta = 0`.
     push: Vector2<f32>,
+    /// The point the object turns about, on F1r's line: finger 2's contact,
+    /// or its fingertip's centre (object frame, m).
+    pivot: Vector2<f32>,
+    /// The fingertips' radius r_f (m); 0 for the paper's point contacts.
+    fingertip_radius: f32,
     r_o: f32,
     alpha1: f32,
 }
 
 impl SlipRotationModel {
     /// The model for contacts in the order finger 1, 2, 3 (object frame) and
-    /// their load.
+    /// their load: the paper's point contacts ([`rounded`](Self::rounded)
+    /// with r_f = 0).
     ///
     /// # Errors
     /// [`SlipRotationError::Statics`] with the errors of [`solve_grasp`], or
     /// [`StaticsError::PivotNotOpposite`] when finger 2 is not on the inner
     /// side of face 1.
     pub fn new(grasp: &[FaceContact; 3], load: &GraspLoad) -> Result<Self, SlipRotationError> {
+        Self::rounded(grasp, load, 0.0)
+    }
+
+    /// The model for fingertips of radius `fingertip_radius_m` (r_f, m), as
+    /// a spherical servo centred on finger 2's fingertip sees them: finger
+    /// 2's fingertip turns with the object (its contact does not roll), so
+    /// the object turns about that fingertip's centre, r_f outside its
+    /// contact; finger 1's servo pushes its fingertip's centre along the
+    /// world-fixed line through that centre, so F1r's line joins the
+    /// centres, not the contacts, and finger 1's contact is where its
+    /// fingertip, centred on that line, touches face 1. In eq 5 and eq 13
+    /// this puts `r_o` at the normal distance from the pivot centre to face
+    /// 1's line moved r_f outward (W + 2 r_f for parallel faces W apart)
+    /// and `alpha1` at the centre line's angle, which is less than the
+    /// contacts' (their line runs across only W). At r_f = 0 it is the
+    /// paper's model.
+    ///
+    /// # Errors
+    /// Those of [`new`](Self::new), and [`SlipRotationError::FingertipRadiusInvalid`]
+    /// for a radius that is negative or not finite.
+    pub fn rounded(
+        grasp: &[FaceContact; 3],
+        load: &GraspLoad,
+        fingertip_radius_m: f32,
+    ) -> Result<Self, SlipRotationError> {
+        if !(fingertip_radius_m >= 0.0 && fingertip_radius_m.is_finite()) {
+            return Err(SlipRotationError::FingertipRadiusInvalid {
+                radius_m: fingertip_radius_m,
+            });
+        }
         let contacts = grasp.map(|g| *g.contact());
         // The polar form has checked that fingers 1 and 2 are apart and
         // finger 2 lies inside face 1 (r_o > 0).
-        let polar = super::PolarGrasp::new(&contacts, load)?;
+        super::PolarGrasp::new(&contacts, load)?;
         let [c1, c2, _] = contacts;
+        let r_f = fingertip_radius_m;
+        let centre1 = c1.position() - r_f * c1.normal();
+        let pivot = c2.position() - r_f * c2.normal();
+        let r_o = c1.normal().dot(&(pivot - c1.position())) + r_f;
+        if !(r_o > 0.0) {
+            return Err(StaticsError::PivotNotOpposite { r_o }.into());
+        }
+        let push = (pivot - centre1)
+            .try_normalize(0.0)
+            .ok_or(StaticsError::FingersCoincide { distance: 0.0 })?;
         Ok(Self {
             grasp: *grasp,
             load: *load,
-            push: (c2.position() - c1.position()).normalize(),
-            r_o: polar.r_o(),
-            alpha1: polar.alpha1(),
+            push,
+            pivot,
+            fingertip_radius: r_f,
+            r_o,
+            alpha1: angle_between(c1.normal(), push),
         })
     }
 
-    /// Eq. 5: `r_o` (m), the normal distance from finger 2 to face 1.
+    /// The point the object turns about: finger 2's contact, or for rounded
+    /// fingertips its fingertip's centre (object frame, m).
+    pub fn pivot(&self) -> Vector2<f32> {
+        self.pivot
+    }
+
+    /// Eq. 5: `r_o` (m), the normal distance from finger 2 to face 1 (for
+    /// rounded fingertips, from the pivot centre to face 1's line moved r_f
+    /// outward, where finger 1's fingertip centre runs).
     pub fn r_o(&self) -> f32 {
         self.r_o
     }
 
-    /// Eq. 5: `alpha1` (rad), the angle from `n_1` to F1r's line at `beta = 0`.
+    /// Eq. 5: `alpha1` (rad), the angle from `n_1` to F1r's line at `beta = 0`
+    /// (for rounded fingertips, the line between the centres).
     pub fn alpha1(&self) -> f32 {
         self.alpha1
     }
@@ -216,15 +297,15 @@ impl SlipRotationModel {
         let c1 = self.grasp[0].contact();
         let face = self.grasp[0].face();
         let t1 = c1.tangent();
-        let pivot = self.grasp[1].contact().position();
-        let beta_at = |s: f32| self.alpha1 - libm::atanf((t1.dot(&pivot) - s) / self.r_o);
+        let beta_at = |s: f32| self.alpha1 - libm::atanf((t1.dot(&self.pivot) - s) / self.r_o);
         // t_1 runs from the face's end toward its start.
         (beta_at(t1.dot(&face.end())), beta_at(t1.dot(&face.start())))
     }
 
-    /// Eq. 5: the grasp after a rotation `beta` (rad) about finger 2, finger
+    /// Eq. 5: the grasp after a rotation `beta` (rad) about the pivot, finger
     /// 1's contact where the line of F1r meets face 1,
-    /// `|r_1| = r_o / cos(alpha1 - beta)`.
+    /// `|r_1| = r_o / cos(alpha1 - beta)` (for rounded fingertips, where
+    /// finger 1's fingertip centred on that line touches it).
     ///
     /// # Errors
     /// [`SlipRotationError::FaceExhausted`] when finger 1's contact would lie
@@ -239,13 +320,15 @@ impl SlipRotationModel {
         if !(along_normal > 0.0) {
             return Err(SlipRotationError::FaceExhausted { beta });
         }
-        let finger1_contact = g2.contact().position() - (self.r_o / along_normal) * push;
+        let centre1 = self.pivot - (self.r_o / along_normal) * push;
+        let finger1_contact = centre1 + self.fingertip_radius * c1.normal();
         let contacts = [c1.moved_to(finger1_contact)?, *g2.contact(), *g3.contact()];
-        let solution = solve_grasp(&contacts, &self.load)?;
+        let solution = solve_grasp_along(&contacts, &self.load, push)?;
         Ok(RotatedGrasp {
             beta,
             finger1_contact,
             slip_distance: self.eq13(beta),
+            slide: self.eq13(beta) - self.fingertip_radius * beta,
             solution,
         })
     }
