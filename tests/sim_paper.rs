@@ -90,23 +90,32 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
         let moved = r.roll_rotation_deg + r.slip_phase_rotation_deg;
         assert!(moved >= 0.9 * r.rotation_deg, "{r:?}");
     }
-    // The pusher slides in most slips (README: 11 of 12 at the defaults).
-    let pusher_slid = s
-        .regrasps
-        .iter()
-        .filter(|r| r.slipped_finger == Some(pusher_of(r.index)))
-        .count();
-    assert!(pusher_slid >= 9, "{:?}", s.regrasps);
-    // Eq 13 with the fingertips' radius (F1r along the line between the
-    // centres, the bar turning about the fixed finger's centre): once the
-    // first revolution's transient is over (regrasp 6 on) every slip has a
-    // prediction and turns the bar within max(1 degree, 30 %) of it.
-    for r in s.regrasps.iter().filter(|r| r.index >= 6) {
+    // The paper's slip in every regrasp: section 2's finger 1 (the pusher)
+    // is the finger that slides; F3theta chosen at the landing with eq 13
+    // (on the grasp the joint sensors show) makes eq 13 apply each time,
+    // and eq 13 with the fingertips' radius (F1r along the line between
+    // the centres, the bar turning about the fixed finger's centre) holds
+    // the measured turn within max(1 degree, 30 %).
+    for r in &s.regrasps {
+        assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
         let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
         let off = (r.slip_phase_rotation_deg - beta).abs();
         assert!(off <= (0.3 * beta.abs()).max(1.0), "{r:?}");
+        assert!(r.slip_phase_rotation_deg > 2.0, "{r:?}");
         assert!(r.predicted_slide_m.is_some(), "{r:?}");
+        // The fixed and the disturbance fingers hardly slide (measured
+        // under 0.6 mm; the paper's "always the finger with its force
+        // directed to the fixed finger").
+        let labels = r.labels.unwrap();
+        for f in [labels.fixed, labels.disturbance] {
+            assert!(r.slide_m[f] < 0.0007, "{r:?}");
+        }
     }
+    // The second revolution leaves the bar's centre within 1 mm of where
+    // the first left it (measured 0.64 mm; the first, with the pattern
+    // settling, 5.8 mm).
+    let end_of = |k: usize| nalgebra::Vector3::from(s.regrasps[k].position_m);
+    assert!((end_of(11) - end_of(5)).norm() < 0.001, "{:?}", s.regrasps);
 }
 
 #[test]

@@ -55,8 +55,20 @@ pub struct PaperSettings {
     /// F3r: the disturbance finger's force toward the fixed finger, N.
     pub disturbance_radial_n: f32,
     /// F3theta: the disturbance finger's force about the fixed finger in
-    /// the twirl's sense, N: what turns the bar in the slip.
+    /// the twirl's sense, N: what turns the bar in the slip (used as it is
+    /// only when `disturbance_from_statics` is off, or the grasp sensed at
+    /// the landing cannot be modelled).
     pub disturbance_tangential_n: f32,
+    /// Each slip chooses its F3theta with eq 13 at the landing: the one
+    /// whose predicted turn, on the grasp the joint sensors show, is
+    /// `expected_slip_deg`, from 0 to `disturbance_tangential_max_n`, and
+    /// whose predicted slide leaves `slip_clearance_m` before the roller.
+    pub disturbance_from_statics: bool,
+    /// The most F3theta that choice commands, N.
+    pub disturbance_tangential_max_n: f32,
+    /// The least gap that choice leaves between the pusher's fingertip and
+    /// the roller's at the slip's predicted end, m.
+    pub slip_clearance_m: f32,
     /// The Figure 2-3 turn the design expects of each slip, degrees; the
     /// roll is commanded to 60 degrees less this.
     pub expected_slip_deg: f32,
@@ -81,6 +93,9 @@ impl Default for PaperSettings {
             push_force_n: c.push_force_n,
             disturbance_radial_n: c.disturbance_radial_n,
             disturbance_tangential_n: c.disturbance_tangential_n,
+            disturbance_from_statics: c.disturbance_from_statics,
+            disturbance_tangential_max_n: c.disturbance_tangential_max_n,
+            slip_clearance_m: c.slip_clearance_m,
             expected_slip_deg: c.expected_slip_rad.to_degrees(),
             landing_offset_m: c.landing_offset_m,
             landing_tilt_deg: c.landing_tilt_rad.to_degrees(),
@@ -303,6 +318,9 @@ pub fn paper_config(
         push_force_n: settings.push_force_n,
         disturbance_radial_n: settings.disturbance_radial_n,
         disturbance_tangential_n: settings.disturbance_tangential_n,
+        disturbance_from_statics: settings.disturbance_from_statics,
+        disturbance_tangential_max_n: settings.disturbance_tangential_max_n,
+        slip_clearance_m: settings.slip_clearance_m,
         expected_slip_rad: settings.expected_slip_deg.to_radians(),
         landing_offset_m: settings.landing_offset_m,
         landing_tilt_rad: settings.landing_tilt_deg.to_radians(),

@@ -162,11 +162,20 @@ impl RunConfig {
                 return Err(format!("{field} = {value}: must be finite and > 0"));
             }
         }
-        if !(p.disturbance_tangential_n.is_finite() && p.disturbance_tangential_n >= 0.0) {
-            return Err(format!(
-                "gait.paper.disturbance_tangential_n = {}: must be finite and >= 0",
-                p.disturbance_tangential_n
-            ));
+        for (field, value) in [
+            (
+                "gait.paper.disturbance_tangential_n",
+                p.disturbance_tangential_n,
+            ),
+            (
+                "gait.paper.disturbance_tangential_max_n",
+                p.disturbance_tangential_max_n,
+            ),
+            ("gait.paper.slip_clearance_m", p.slip_clearance_m),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(format!("{field} = {value}: must be finite and >= 0"));
+            }
         }
         if !(p.expected_slip_deg.is_finite() && (0.0..45.0).contains(&p.expected_slip_deg)) {
             return Err(format!(
@@ -450,6 +459,19 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "gait.paper.disturbance_tangential_n",
         "F3theta: the disturbance finger's force about the fixed finger, twirl sense, N.",
+    ),
+    (
+        "gait.paper.disturbance_from_statics",
+        "Each slip chooses its F3theta with eq 13 at the landing (the one predicting \
+         expected_slip_deg on the grasp the joint sensors show); off: disturbance_tangential_n.",
+    ),
+    (
+        "gait.paper.disturbance_tangential_max_n",
+        "The most F3theta that choice commands, N.",
+    ),
+    (
+        "gait.paper.slip_clearance_m",
+        "The least gap that choice leaves between pusher and roller at the slip's end, m.",
     ),
     (
         "gait.paper.expected_slip_deg",

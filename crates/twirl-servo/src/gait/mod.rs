@@ -40,7 +40,13 @@
 //! described by Figure 2-3 is obtained"), Q's F3 turns the bar about P and
 //! H slides along its face until the turn stops by itself. The statics
 //! labels are section 2's: pusher H, fixed P, disturbance Q
-//! ([`PaperGait::statics`]).
+//! ([`PaperGait::statics`]). The slip's load is chosen with twirl-core's
+//! statics when H lands ([`LandedGrasp`], `disturbance_from_statics`):
+//! F1r and F3r are the configured ones, and F3theta is the one whose eq 13
+//! turn (the rounded Figure 2-3 model, on the grasp the joint sensors show,
+//! with the nominal mu) is the expected slip, as long as only the pusher's
+//! force leaves its cone (more would make P or Q slip, which the model
+//! refuses) and H's predicted slide leaves `slip_clearance_m` before Q.
 //!
 //! Design decisions the paper leaves open, and why:
 //! - Where the bar turns. Rolling about P's fingertip carries the bar's
@@ -69,12 +75,20 @@
 //!   the faces, which no fingertip observes, is carried by dead reckoning
 //!   from one regrasp to the next.
 //!
+//! - How far the slip turns the bar. The room on the landing face between
+//!   where H lands and Q caps H's slide (eq 13: about 0.85 mm a degree at
+//!   r_f 5 mm on the 40 mm hexagon's 23 mm faces), and with it the slip:
+//!   the design expects 5 degrees and gets 3-4.5 (README, "What moves the
+//!   bar"). More F3theta turns farther but brings H onto Q, which lifts
+//!   beside it next: measured without the room's limit (8 seeds, 0.2 mm
+//!   placement noise), every run ended in a finger collision within 2-6
+//!   regrasps.
+//!
 //! What moves the bar, measured in twirl-sim (planar, 40 mm hexagon, r_f
-//! 5 mm, mu 0.5; README, "What moves the bar"): 93-97 % of each regrasp's
-//! turn comes from the roll, 3-8 % from the slip, a few degrees either way
-//! from the landing. The paper's hand managed "about 3 half revolutions";
-//! this one turns 5 to 8 regrasps before the travelling finger meets
-//! another finger's links or a corner.
+//! 5 mm, mu 0.5; README, "What moves the bar"): about 93 % of each
+//! regrasp's turn comes from the roll, the rest from the slip (3-4.5
+//! degrees, the pusher sliding, in every regrasp), a degree either way
+//! from the landing.
 //!
 //! # The sweep gait ([`Gait`], the comparison)
 //!
@@ -204,6 +218,7 @@ mod plan;
 mod plane;
 mod roles;
 mod senses;
+mod slip_plan;
 mod transition;
 
 pub use config::{GaitConfig, TwirlDirection};
@@ -213,6 +228,7 @@ pub use paper::{PaperGait, PaperStatus};
 pub use paper_config::PaperConfig;
 pub use roles::{FixedFinger, Operation, Phase, Role, Roles, StaticsLabels};
 pub use senses::Senses;
+pub use slip_plan::{LandedGrasp, PredictedSlip};
 
 #[cfg(test)]
 mod paper_tests;

@@ -3,7 +3,7 @@
 //! commanded rotation while three fingers touch. See the module docs of
 //! [`super`] for the design and its reasoning.
 
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 use twirl_core::spherical::{SphericalSetpoint, cartesian_to_spherical};
 use twirl_core::trig::sin_cos;
 
@@ -14,6 +14,7 @@ use super::plan::{coords_of, smoothstep};
 use super::plane::{Plane, Turn};
 use super::roles::{Operation, Phase, Roles, StaticsLabels};
 use super::senses::Senses;
+use super::slip_plan::LandedGrasp;
 use super::transition::Blend;
 use crate::force_servo::{DampingReference, DistalHold, FingerSetpoint, Origin};
 
@@ -58,6 +59,8 @@ pub struct PaperStatus {
     pub turn_estimate_rad: f32,
     /// The roll commanded this regrasp, rad.
     pub roll_target_rad: f32,
+    /// F3theta of this regrasp's slip, N (chosen at the landing).
+    pub disturbance_tangential_n: f32,
 }
 
 /// The paper's twirling gait.
@@ -100,6 +103,8 @@ pub struct PaperGait {
     pivot_now: Vector3<f32>,
     /// F3 as planned for this slip, world, N.
     planned_f3: Vector3<f32>,
+    /// F3theta of this slip, N.
+    disturbance_tangential: f32,
     /// This regrasp's roller fraction (see `PaperConfig::roller_follow`).
     roller_follow: f32,
     /// This regrasp's pivot fraction (see `PaperConfig::pivot_follow`).
@@ -165,6 +170,7 @@ impl PaperGait {
             home: zero,
             roller_follow: config.roller_follow,
             planned_f3: zero,
+            disturbance_tangential: config.disturbance_tangential_n,
             pivot_follow: config.pivot_follow,
         };
         gait.begin_regrasp(senses, None)?;
@@ -215,6 +221,7 @@ impl PaperGait {
         PaperStatus {
             turn_estimate_rad: self.turn,
             roll_target_rad: self.roll,
+            disturbance_tangential_n: self.disturbance_tangential,
         }
     }
 
@@ -578,7 +585,12 @@ impl PaperGait {
         let radial_q = toward(&x[q]);
         // About P in the twirl's sense at Q: the axis times r, turned.
         let about = self.plane.perpendicular(&(-radial_q)) * self.sign;
-        let f3 = radial_q * c.disturbance_radial_n + about * c.disturbance_tangential_n;
+        self.disturbance_tangential = if c.disturbance_from_statics {
+            self.tangential_for_slip(senses, &radial_q, &about)
+        } else {
+            c.disturbance_tangential_n
+        };
+        let f3 = radial_q * c.disturbance_radial_n + about * self.disturbance_tangential;
         self.planned_f3 = f3;
         let f1 = toward(&x[h]) * c.push_force_n;
         let f2 = -(f1 + f3);
@@ -592,6 +604,48 @@ impl PaperGait {
             .ok()
             .and_then(|k| cartesian_to_spherical(&k, &(o * f2)).ok())
             .unwrap_or(Vector3::zeros());
+    }
+
+    /// The slip's F3theta (N), chosen with eq 13 on the grasp the joint
+    /// sensors show now ([`LandedGrasp::tangential_for`]): P on face A, Q
+    /// and H on face B's fingertip line where they stand along it, the
+    /// faces as the turn estimate and the carried centre place them, the
+    /// nominal mu, F1r the commanded push; H's slide must leave
+    /// `slip_clearance_m` before Q.
+    fn tangential_for_slip(
+        &self,
+        senses: &Senses,
+        radial_q: &Vector3<f32>,
+        about: &Vector3<f32>,
+    ) -> f32 {
+        let c = &self.config;
+        let Roles { h, p, q } = self.roles;
+        let x = &senses.fingertips;
+        let turn = self.sign * self.turn;
+        let (fw, na) = (
+            self.rotate(&self.start.forward_b, turn),
+            self.rotate(&self.start.normal_a, turn),
+        );
+        let flat = |v: &Vector3<f32>| Vector2::new(v.dot(&fw), v.dot(&na));
+        let along = |f: usize| (x[f] - x[p]).dot(&fw);
+        let centre = self.in_world_now(&self.start.centre, &x[p]);
+        let grasp = LandedGrasp {
+            pusher_along_m: along(h),
+            disturbance_along_m: along(q),
+            face_middle_m: (centre - x[p]).dot(&fw),
+            face_length_m: c.face_length_m,
+            pinch_width_m: c.pinch_width_m,
+            fingertip_radius_m: c.fingertip_radius_m,
+            mu: c.nominal_mu,
+            push_force_n: c.push_force_n,
+            disturbance_radial_n: c.disturbance_radial_n,
+            radial: flat(radial_q),
+            about: flat(about),
+        };
+        let room = along(q) - along(h) - 2.0 * c.fingertip_radius_m - c.slip_clearance_m;
+        grasp
+            .tangential_for(c.expected_slip_rad, c.disturbance_tangential_max_n, room)
+            .unwrap_or(c.disturbance_tangential_n)
     }
 
     /// A world point inside the bar that the fixed finger's hold is about.

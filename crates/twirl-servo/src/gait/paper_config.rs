@@ -50,8 +50,21 @@ pub struct PaperConfig {
     /// F3r: the disturbance finger's force toward the fixed finger, N.
     pub disturbance_radial_n: f32,
     /// F3theta: the disturbance finger's force about the fixed finger in
-    /// the twirl's sense, N.
+    /// the twirl's sense, N (the slip's, unless `disturbance_from_statics`
+    /// chooses it).
     pub disturbance_tangential_n: f32,
+    /// Whether each slip chooses its F3theta with eq 13 (twirl-core's
+    /// rounded Figure 2-3 model on the grasp the joint sensors show at the
+    /// landing, with the nominal mu): the F3theta, from 0 to
+    /// `disturbance_tangential_max_n`, whose predicted turn is
+    /// `expected_slip_rad`.
+    pub disturbance_from_statics: bool,
+    /// The most F3theta that choice may command, N.
+    pub disturbance_tangential_max_n: f32,
+    /// The least gap that choice leaves between the pusher's fingertip and
+    /// the disturbance finger's at the slip's predicted end, m (the roller
+    /// lifts next, beside it).
+    pub slip_clearance_m: f32,
     /// Where H lands: this far behind the pivot's foot on the landing
     /// face, along the face, fingertip line, m ("behind" is against the
     /// way the pusher slides).
@@ -178,11 +191,14 @@ impl Default for PaperConfig {
             fingertip_radius_m: 0.005,
             nominal_mu: 0.5,
             regrasp_angle_rad: FRAC_PI_3,
-            expected_slip_rad: 5.5_f32.to_radians(),
+            expected_slip_rad: 5.0_f32.to_radians(),
             pinch_force_n: 1.0,
             push_force_n: 1.1,
             disturbance_radial_n: 2.5,
             disturbance_tangential_n: 0.3,
+            disturbance_from_statics: true,
+            disturbance_tangential_max_n: 0.6,
+            slip_clearance_m: 0.0015,
             landing_offset_m: 0.0123,
             pivot_offset_m: -0.0037,
             pivot_follow: 1.0,
@@ -249,6 +265,10 @@ impl PaperConfig {
             ("expected_slip_rad", self.expected_slip_rad),
             ("pinch_force_n", self.pinch_force_n),
             ("disturbance_tangential_n", self.disturbance_tangential_n),
+            (
+                "disturbance_tangential_max_n",
+                self.disturbance_tangential_max_n,
+            ),
             ("landing_offset_m", self.landing_offset_m),
             ("landing_tilt_rad", self.landing_tilt_rad),
             (
@@ -274,6 +294,7 @@ impl PaperConfig {
             ("disturbance_ramp_s", self.disturbance_ramp_s),
             ("slip_settle_s", self.slip_settle_s),
             ("pusher_gap_m", self.pusher_gap_m),
+            ("slip_clearance_m", self.slip_clearance_m),
             ("pivot_follow_band", self.pivot_follow_band),
         ];
         for (field, value) in non_negative {
