@@ -269,3 +269,82 @@ fn under_the_papers_fixed_finger_no_finger_slips_in_land() {
         assert_eq!(r.slipped_finger, None, "{r:?}");
     }
 }
+
+/// The paper gait's first grasp at fingertip radius `r_f`, every contact
+/// moved `shift_m` along +x in the world (the bar displaced the other way
+/// along the fingers, away from the pattern's nominal place).
+fn displaced_paper_scene(r_f: f32, shift_m: f32) -> SimConfig {
+    let mut config = support::paper_scene(Mode::Planar);
+    config.hand.fingertip_radius_m = r_f;
+    let section = config.validate_fields().unwrap();
+    let settings = twirl_sim::GaitSettings::default();
+    let mut contacts = twirl_sim::paper_contacts(&section, r_f, &settings.paper).unwrap();
+    for c in contacts.iter_mut() {
+        // The held faces run along -x (top) and +x (bottom).
+        c.along_m += shift_m / section.face(c.face).direction[0];
+    }
+    config.hand.contacts = Some(contacts);
+    config
+}
+
+/// Each regrasp's largest difference between two runs' contact places
+/// along their faces, m (contacts on different faces count as nothing).
+fn pattern_errors(a: &twirl_sim::Summary, b: &twirl_sim::Summary) -> Vec<f32> {
+    a.regrasps
+        .iter()
+        .zip(&b.regrasps)
+        .map(|(ra, rb)| {
+            ra.contacts_on_faces
+                .iter()
+                .zip(&rb.contacts_on_faces)
+                .filter_map(|(ca, cb)| match (ca, cb) {
+                    (Some((fa, xa)), Some((fb, xb))) if fa == fb => Some((xa - xb).abs()),
+                    _ => None,
+                })
+                .fold(0.0, f32::max)
+        })
+        .collect()
+}
+
+/// Section 2: "For negligible radius fingers, a displacement along the
+/// finger away from nominal position will cause a larger rotation in the
+/// next phase of regrasping, bringing the finger back to nominal
+/// position." Under the paper gait it does not: the bar displaced 2 mm
+/// along the faces at the start stays displaced and the error grows, at
+/// r_f = 1 mm (the claim's near-negligible radius: 2.0 mm after the first
+/// regrasp, 5.0 after the second, a collision in the third) and at the
+/// gait's 5 mm (2.3, 3.4, 3.6, 4.2, 4.5, 7.0 mm, then a collision; the
+/// undisplaced run completes its 12). The gait steers the contacts' places
+/// along the faces only through the creep it plans from where it believes
+/// they are, and along the faces the joint sensors see nothing: it starts
+/// from the pattern's nominal place, so the displacement is never measured
+/// and never taken back.
+#[test]
+fn a_displacement_along_the_faces_is_not_taken_back_by_the_paper_gait() {
+    for (r_f, cap) in [(0.001, 7), (0.005, 8)] {
+        let run = |shift| {
+            support::paper_simulation(&displaced_paper_scene(r_f, shift), 0.05)
+                .run(cap as f64 * 2.0, cap)
+        };
+        let nominal = run(0.0);
+        let displaced = run(0.002);
+        assert!(
+            nominal.regrasps.len() >= 6,
+            "r_f {r_f}: {:?}",
+            nominal.failure
+        );
+        let errors = pattern_errors(&nominal, &displaced);
+        assert!(errors.len() >= 2, "r_f {r_f}: {errors:?}");
+        // Displaced by about the 2 mm it started with at the first regrasp's end ...
+        assert!((errors[0] - 0.002).abs() < 0.0007, "r_f {r_f}: {errors:?}");
+        // ... and more since: not taken back.
+        let later = errors[1..].iter().copied().fold(0.0, f32::max);
+        assert!(later > 1.4 * errors[0], "r_f {r_f}: {errors:?}");
+        assert!(
+            displaced.regrasps.len() < nominal.regrasps.len(),
+            "r_f {r_f}: {} vs {}",
+            displaced.regrasps.len(),
+            nominal.regrasps.len()
+        );
+    }
+}
