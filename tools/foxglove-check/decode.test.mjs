@@ -31,6 +31,11 @@ for (const file of logPaths()) {
     if (name === "tactile.mcap") {
       expected.set("/tactile", "twirl.Tactile");
     }
+    // Written from the first frame after a regrasp completes: the short logs here may
+    // end before one does.
+    if (log.channels.has("/gait/regrasp")) {
+      expected.set("/gait/regrasp", "twirl.Regrasp");
+    }
     assert.deepEqual(
       new Map([...log.channels].map(([topic, c]) => [topic, c.schema.name])),
       expected,

@@ -31,7 +31,7 @@ fn info_lists_channels_counts_duration_and_summary() {
     assert!(out.status.success(), "{out:?}");
     let stdout = String::from_utf8(out.stdout).unwrap();
     assert!(
-        stdout.contains("2.500 s simulated, 500 messages on 10 channels"),
+        stdout.contains("2.500 s simulated, 550 messages on 11 channels"),
         "{stdout}"
     );
     for line in [

@@ -91,8 +91,9 @@ fn a_simulated_run_reads_back_and_its_bar_pose_agrees_with_the_summary() {
         stdout.contains(&format!("(summary {rotation:.3})")),
         "{stdout}"
     );
-    // The eight channels every log has and the paper gait's pose estimate.
-    assert!(stdout.contains("ok: 9 channels"), "{stdout}");
+    // The eight channels every log has, the paper gait's pose estimate and, the
+    // regrasp done, its record.
+    assert!(stdout.contains("ok: 10 channels"), "{stdout}");
 }
 
 #[test]

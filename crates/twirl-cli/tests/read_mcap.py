@@ -47,6 +47,7 @@ OPTIONAL_SCHEMAS = {
     "/tendons": "twirl.Tendons",
     "/bar/estimate": "foxglove.PoseInFrame",
     "/tactile": "twirl.Tactile",
+    "/gait/regrasp": "twirl.Regrasp",
 }
 
 MAGIC_LENGTH = 8

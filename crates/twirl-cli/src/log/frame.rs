@@ -188,6 +188,31 @@ pub struct GaitFrame {
     pub phase_name: String,
     /// Regrasps completed so far.
     pub regrasps: u32,
+    /// The last completed regrasp, `None` before the first.
+    pub last_regrasp: Option<RegraspFrame>,
+}
+
+/// One completed regrasp, as the run's table and `--json` report it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegraspFrame {
+    /// 1 for the first.
+    pub index: u32,
+    /// The bar's turn over the regrasp, rad.
+    pub rotation_rad: f64,
+    /// Of it, while exactly two fingers held (the roll), rad.
+    pub roll_rad: f64,
+    /// Of it, in the slip phase (the Figure 2-3 slip), rad.
+    pub slip_rad: f64,
+    /// The rest, rad.
+    pub other_rad: f64,
+    /// Eq 13's turn (rad) and the pusher's slide (m) for the slip, or why there is none.
+    pub predicted: Result<(f64, f64), String>,
+    /// The slip phase's pusher (section 2's finger 1), paper numbering from 1.
+    pub pusher: Option<u32>,
+    /// The finger that slid most in the slip phase, numbered from 1.
+    pub slipped_finger: Option<u32>,
+    /// How far the pusher slid in the slip phase, m.
+    pub pusher_slide_m: Option<f64>,
 }
 
 /// Timing of the servo loop.

@@ -264,7 +264,7 @@ impl fmt::Display for LogInfo {
 mod tests {
     use super::*;
     use crate::log::tests::write_synthetic;
-    use crate::log::{CHANNELS, ChannelSpec, ESTIMATE_CHANNEL, TACTILE_CHANNEL};
+    use crate::log::{CHANNELS, ChannelSpec, ESTIMATE_CHANNEL, REGRASP_CHANNEL, TACTILE_CHANNEL};
     use proptest::prelude::*;
 
     #[test]
@@ -274,10 +274,11 @@ mod tests {
         write_synthetic(&path, 2.0, 20);
         let info = read_info(&path).unwrap();
         let topics: Vec<&str> = info.channels.iter().map(|c| c.topic.as_str()).collect();
-        // Every channel, then the synthetic run's pose estimate and tactile reports.
+        // Every channel, then the synthetic run's pose estimate, tactile reports and
+        // regrasp records.
         let specs: Vec<&ChannelSpec> = CHANNELS
             .iter()
-            .chain([&ESTIMATE_CHANNEL, &TACTILE_CHANNEL])
+            .chain([&ESTIMATE_CHANNEL, &TACTILE_CHANNEL, &REGRASP_CHANNEL])
             .collect();
         let expected: Vec<&str> = specs.iter().map(|c| c.topic).collect();
         assert_eq!(topics, expected);
@@ -300,7 +301,7 @@ mod tests {
 
         let text = info.to_string();
         assert!(
-            text.contains("3.000 s simulated, 200 messages on 10 channels"),
+            text.contains("3.000 s simulated, 220 messages on 11 channels"),
             "{text}"
         );
         assert!(text.contains("foxglove.SceneUpdate"), "{text}");

@@ -59,14 +59,14 @@ pub use absent::OrWhyNot;
 pub use decimate::Decimator;
 pub use frame::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, PoseFrame, SensedContact, ServoFrame, TactileFrame,
+    LinkSegment, LogFrame, PoseFrame, RegraspFrame, SensedContact, ServoFrame, TactileFrame,
 };
 pub use interrupt::{InterruptError, interrupt_flag};
 pub use pace::Pace;
 pub use writer::{
     CHANNELS, CONFIG_METADATA, ChannelSpec, ESTIMATE_CHANNEL, EncodedFrame, LogError, LogStats,
-    LogWriter, MESSAGE_ENCODING, OPTIONAL_CHANNELS, SCHEMA_ENCODING, SUMMARY_METADATA,
-    TACTILE_CHANNEL, TENDONS_CHANNEL, TWIRL_VERSION,
+    LogWriter, MESSAGE_ENCODING, OPTIONAL_CHANNELS, REGRASP_CHANNEL, SCHEMA_ENCODING,
+    SUMMARY_METADATA, TACTILE_CHANNEL, TENDONS_CHANNEL, TWIRL_VERSION,
 };
 
 #[cfg(test)]

@@ -193,6 +193,40 @@ pub struct FingerOperation {
     pub operation: String,
 }
 
+/// `/gait/regrasp`: the last completed regrasp, its row of the run's table, held until
+/// the next one completes (so a plot of `slip_deg` steps once a regrasp).
+#[derive(Debug, Clone, PartialEq, Encode)]
+pub struct Regrasp {
+    /// Simulated time.
+    pub timestamp: Timestamp,
+    /// 1 for the first.
+    pub index: u32,
+    /// The bar's turn over the regrasp, degrees.
+    pub rotation_deg: f64,
+    /// Of it, while exactly two fingers held (the roll about the next higher finger).
+    pub roll_deg: f64,
+    /// Of it, in the slip phase (Figure 2-3's slip).
+    pub slip_deg: f64,
+    /// The rest (lift, landing), degrees.
+    pub other_deg: f64,
+    /// Eq 13's turn for the slip, degrees; left out when there is none.
+    pub predicted_slip_deg: Option<f64>,
+    /// Eq 13's slide of the pusher, less its fingertip's roll, mm; left out with it.
+    pub predicted_slide_mm: Option<f64>,
+    /// Why eq 13 has no prediction (empty when it has one).
+    pub no_prediction_because: String,
+    /// The slip phase's pusher (section 2's finger 1), from 1; left out without a slip phase.
+    pub pusher: Option<u32>,
+    /// How far the pusher slid, mm; left out with it.
+    pub pusher_slide_mm: Option<f64>,
+    /// Why there is no pusher (empty when there is one).
+    pub no_pusher_because: String,
+    /// The finger that slid most in the slip phase, from 1; left out when none slid.
+    pub slipped_finger: Option<u32>,
+    /// Why no finger is named (empty when one is).
+    pub no_slipped_finger_because: String,
+}
+
 /// `/servo`: timing of the servo loop.
 #[derive(Debug, Clone, PartialEq, Encode)]
 pub struct ServoTiming {
@@ -330,6 +364,41 @@ pub fn gait_message(frame: &LogFrame) -> Gait {
             operation: f.operation.clone(),
         }),
     }
+}
+
+/// `/gait/regrasp` of `frame`, once a regrasp has completed.
+pub fn regrasp_message(frame: &LogFrame) -> Option<Regrasp> {
+    let r = frame.gait.last_regrasp.as_ref()?;
+    let (predicted, no_prediction_because) = match &r.predicted {
+        Ok((beta, slide)) => (Some((beta.to_degrees(), slide * 1e3)), String::new()),
+        Err(why) => (None, why.clone()),
+    };
+    let (pusher, no_pusher_because) = match r.pusher {
+        Some(p) => OrWhyNot::Value(p),
+        None => OrWhyNot::WhyNot("no slip phase"),
+    }
+    .split();
+    let (slipped_finger, no_slipped_finger_because) = match r.slipped_finger {
+        Some(f) => OrWhyNot::Value(f),
+        None => OrWhyNot::WhyNot("no finger slid"),
+    }
+    .split();
+    Some(Regrasp {
+        timestamp: timestamp(frame.time_ns),
+        index: r.index,
+        rotation_deg: r.rotation_rad.to_degrees(),
+        roll_deg: r.roll_rad.to_degrees(),
+        slip_deg: r.slip_rad.to_degrees(),
+        other_deg: r.other_rad.to_degrees(),
+        predicted_slip_deg: predicted.map(|(deg, _)| deg),
+        predicted_slide_mm: predicted.map(|(_, mm)| mm),
+        no_prediction_because,
+        pusher,
+        pusher_slide_mm: pusher.and(r.pusher_slide_m.map(|m| m * 1e3)),
+        no_pusher_because,
+        slipped_finger,
+        no_slipped_finger_because,
+    })
 }
 
 /// `/servo` of `frame`.

@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 
 use super::frame::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, PoseFrame, SensedContact, ServoFrame, TactileFrame,
+    LinkSegment, LogFrame, PoseFrame, RegraspFrame, SensedContact, ServoFrame, TactileFrame,
 };
 
 /// Half the bar's width across flats, m.
@@ -64,6 +64,23 @@ pub fn rotating_bar(rotation_rad: f64, frames: usize, duration_ns: u64) -> Vec<L
                     phase,
                     phase_name: format!("phase {}", ['a', 'b', 'c'][phase as usize]),
                     regrasps: phase,
+                    // A regrasp record on every frame, with eq 13's prediction on every
+                    // other one, so both forms of the message are written.
+                    last_regrasp: Some(RegraspFrame {
+                        index: phase + 1,
+                        rotation_rad: 60f64.to_radians(),
+                        roll_rad: 55f64.to_radians(),
+                        slip_rad: 4f64.to_radians(),
+                        other_rad: 1f64.to_radians(),
+                        predicted: if i % 2 == 0 {
+                            Ok((4.5f64.to_radians(), 0.0038))
+                        } else {
+                            Err("the pusher would stick".to_owned())
+                        },
+                        pusher: Some(3),
+                        slipped_finger: Some(3),
+                        pusher_slide_m: Some(0.003),
+                    }),
                 },
                 servo: ServoFrame {
                     execution_time_s: 20e-6,

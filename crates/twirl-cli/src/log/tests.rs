@@ -183,6 +183,7 @@ fn a_synthetic_run_reads_back_with_foxglove_schema_names_and_all_channels() {
         ("/fingers/force", "twirl.CommandedForce"),
         ("/contacts", "twirl.Contacts"),
         ("/gait", "twirl.Gait"),
+        ("/gait/regrasp", "twirl.Regrasp"),
         ("/servo", "twirl.ServoTiming"),
         ("/tactile", "twirl.Tactile"),
     ]
@@ -458,8 +459,9 @@ proptest! {
         log.write_frame(&frame).unwrap();
         log.finish(&json!({})).unwrap();
         let read = read_back(&path);
-        // Every channel, and the synthetic frame's pose estimate and tactile report.
-        prop_assert_eq!(read.messages.len(), CHANNELS.len() + 2);
+        // Every channel, and the synthetic frame's pose estimate, tactile report and last
+        // regrasp.
+        prop_assert_eq!(read.messages.len(), CHANNELS.len() + 3);
         let scene = SceneUpdate::decode(read.raw_on("/scene").next().unwrap()).unwrap();
         // The 3D scene is drawn from sanitised geometry: no NaN reaches Foxglove's renderer.
         prop_assert!(all_finite(&scene), "{:?}", scene);

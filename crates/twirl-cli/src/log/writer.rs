@@ -25,7 +25,7 @@ use serde::Serialize;
 
 use super::frame::LogFrame;
 use super::plots::{
-    self, CommandedForce, Contacts, FingerJoints, Gait, ServoTiming, Tactile, Tendons,
+    self, CommandedForce, Contacts, FingerJoints, Gait, Regrasp, ServoTiming, Tactile, Tendons,
 };
 use super::scene::{bar_estimate_message, bar_pose_message, scene_message, transforms_message};
 use super::schema::{foxglove_schema, twirl_schema};
@@ -112,11 +112,21 @@ pub const TACTILE_CHANNEL: ChannelSpec = ChannelSpec {
     schema: twirl_schema::<Tactile>,
 };
 
+/// The channel added with the first frame after a regrasp completes.
+pub const REGRASP_CHANNEL: ChannelSpec = ChannelSpec {
+    topic: "/gait/regrasp",
+    schema: twirl_schema::<Regrasp>,
+};
+
 /// The channels a run has only when its frames carry them, each registered with the
 /// first frame that does (a run without tendons has no `/tendons`, rather than empty
 /// messages).
-pub const OPTIONAL_CHANNELS: [ChannelSpec; 3] =
-    [TENDONS_CHANNEL, ESTIMATE_CHANNEL, TACTILE_CHANNEL];
+pub const OPTIONAL_CHANNELS: [ChannelSpec; 4] = [
+    TENDONS_CHANNEL,
+    ESTIMATE_CHANNEL,
+    TACTILE_CHANNEL,
+    REGRASP_CHANNEL,
+];
 
 /// One frame's messages, encoded: one a channel of [`CHANNELS`] in that order, then
 /// those of [`OPTIONAL_CHANNELS`] the frame has.
@@ -153,6 +163,9 @@ impl EncodedFrame {
                     .map(|m| encode(&m))
                     .transpose()?,
                 plots::tactile_message(frame)
+                    .map(|m| encode(&m))
+                    .transpose()?,
+                plots::regrasp_message(frame)
                     .map(|m| encode(&m))
                     .transpose()?,
             ],

@@ -15,7 +15,7 @@ use twirl_sim::{FingerContact, Mode, Scene, Simulation, TwirlController};
 use super::timed::{ServoTiming, Timed};
 use crate::log::{
     BarFrame, CommandedForce, ContactFrame, FingerFrame, Fingertip, GaitFrame, JointFrame,
-    LinkSegment, LogFrame, PoseFrame, SensedContact, ServoFrame, TactileFrame,
+    LinkSegment, LogFrame, PoseFrame, RegraspFrame, SensedContact, ServoFrame, TactileFrame,
 };
 
 /// Slip speed above which a contact is flagged as slipping, m/s: well above the creep of a
@@ -177,6 +177,7 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
             phase,
             phase_name: format!("regrasp {}: {name}", status.regrasp + 1),
             regrasps: sim.regrasps().len() as u32,
+            last_regrasp: sim.regrasps().last().map(regrasp_frame),
         },
         servo: ServoFrame {
             execution_time_s,
@@ -185,6 +186,27 @@ pub fn log_frame(sim: &TwirlSimulation) -> LogFrame {
         },
         estimate: estimate_frame(sim),
         tactile: tactile_frame(sim),
+    }
+}
+
+/// A completed regrasp's record in the log's terms (fingers numbered from 1).
+fn regrasp_frame(r: &twirl_sim::RegraspRecord) -> RegraspFrame {
+    let number = |f: usize| f as u32 + 1;
+    let pusher = r.labels.map(|l| l.pusher);
+    RegraspFrame {
+        index: r.index,
+        rotation_rad: r.rotation_deg.to_radians(),
+        roll_rad: r.roll_rotation_deg.to_radians(),
+        slip_rad: r.slip_phase_rotation_deg.to_radians(),
+        other_rad: r.other_rotation_deg.to_radians(),
+        predicted: match (&r.predicted_slip_rotation_deg, r.predicted_slide_m) {
+            (Ok(deg), Some(slide)) => Ok((f64::from(*deg).to_radians(), f64::from(slide))),
+            (Ok(_), None) => Err("eq 13 gave no slide".to_owned()),
+            (Err(why), _) => Err(why.clone()),
+        },
+        pusher: pusher.map(number),
+        slipped_finger: r.slipped_finger.map(number),
+        pusher_slide_m: pusher.and_then(|p| r.slide_m.get(p)).map(|&m| f64::from(m)),
     }
 }
 
