@@ -43,10 +43,21 @@ for (const file of logPaths()) {
     let decoded = 0n;
     for (const [topic, channel] of log.channels) {
       assert.equal(channel.parseError, undefined, `${topic}: ${channel.parseError}`);
-      assert.ok(channel.messages.length > 1, `${topic}: ${channel.messages.length} messages`);
+      // A one-regrasp log ends with the frame that records its regrasp.
+      const least = topic === "/gait/regrasp" ? 1 : 2;
+      assert.ok(channel.messages.length >= least, `${topic}: ${channel.messages.length} messages`);
       decoded += BigInt(channel.messages.length);
     }
     assert.equal(decoded, log.statistics.messageCount, "every message of the file decoded");
+    // Eq 13's prediction is there, or left out with its reason beside it.
+    for (const { value } of log.channels.get("/gait/regrasp")?.messages ?? []) {
+      if ("predicted_slip_deg" in value) {
+        assert.equal(typeof value.predicted_slide_mm, "number", JSON.stringify(value));
+        assert.equal(value.no_prediction_because, "", JSON.stringify(value));
+      } else {
+        assert.ok(value.no_prediction_because.length > 0, JSON.stringify(value));
+      }
+    }
   });
 
   test(`${name}: an angle with no value is left out, its reason beside it`, async () => {

@@ -17,7 +17,8 @@
 //!   object's frame (its polar components about finger 2 do not change, as
 //!   with a spherical servo centred on finger 2). Its force angle is constant.
 //!
-//! At each `beta` the grasp is solved by [`solve_grasp`] with finger 1 moved
+//! At each `beta` the grasp is solved ([`solve_grasp_along`], F1r along the
+//! world-fixed line turned into the object's frame) with finger 1 moved
 //! along its face. The rotation runs in the direction finger 1 slides (its
 //! contact moves along `sign(F1.t) t_1` on the object) and stops at the first
 //! `beta` where every finger sticks. Eq. 13 then gives the slide:
@@ -184,7 +185,7 @@ impl SlipRotationModel {
     /// with r_f = 0).
     ///
     /// # Errors
-    /// [`SlipRotationError::Statics`] with the errors of [`solve_grasp`], or
+    /// [`SlipRotationError::Statics`] with the errors of [`solve_grasp`](super::solve_grasp), or
     /// [`StaticsError::PivotNotOpposite`] when finger 2 is not on the inner
     /// side of face 1.
     pub fn new(grasp: &[FaceContact; 3], load: &GraspLoad) -> Result<Self, SlipRotationError> {
@@ -310,7 +311,7 @@ impl SlipRotationModel {
     /// # Errors
     /// [`SlipRotationError::FaceExhausted`] when finger 1's contact would lie
     /// beyond its face (or `beta` is not finite), and the errors of
-    /// [`solve_grasp`].
+    /// [`solve_grasp`](super::solve_grasp).
     pub fn at(&self, beta: f32) -> Result<RotatedGrasp, SlipRotationError> {
         self.check_beta(beta)?;
         let [g1, g2, g3] = &self.grasp;
