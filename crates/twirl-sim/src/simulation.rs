@@ -102,7 +102,9 @@ pub struct RegraspRecord {
     pub end_s: f64,
     /// Rotation of the bar about its long axis over the regrasp, degrees.
     pub rotation_deg: f64,
-    /// Rotation during the slip phase, degrees (0 if it had none).
+    /// Rotation during the slip phase from the pusher's first contact (all
+    /// three fingers touching) to the phase's end, degrees (0 if it had
+    /// none, or the pusher never touched).
     pub slip_phase_rotation_deg: f64,
     /// Rotation during the roll about the next higher finger, degrees (0
     /// for a gait without one).
@@ -199,7 +201,6 @@ struct Open {
     prediction: Result<(f32, f32), String>,
     labels: Option<SlipLabels>,
     slide_m: [f32; 3],
-    awaiting_contact: bool,
 }
 
 impl Open {
@@ -217,7 +218,6 @@ impl Open {
             prediction: Err("no slip phase".into()),
             labels: None,
             slide_m: [0.0; 3],
-            awaiting_contact: false,
         }
     }
 }
@@ -405,29 +405,28 @@ impl<C: HandController> Simulation<C> {
         }
         self.open.last_rotation = rotation;
         let load = progress.commanded_load;
-        match (progress.slip_phase, self.open.slip_start_rotation) {
-            (Some(labels), None) => {
-                self.open.slip_start_rotation = Some(rotation);
+        if let Some(labels) = progress.slip_phase {
+            if self.open.labels.is_none() {
                 self.open.labels = Some(labels);
+                self.open.prediction = Err("the pusher never touched in the slip phase".into());
+            }
+            // The slip is Figure 2-3's from the pusher's first contact (the
+            // landing finger often touches a little after the phase starts,
+            // while the other two turn the bar): eq 13 needs all three, and
+            // the turn before it belongs to the rest of the regrasp.
+            if self.open.slip_start_rotation.is_none() && all_touch(labels, contacts) {
+                self.open.slip_start_rotation = Some(rotation);
                 self.open.prediction = self.predict(labels, contacts, load);
-                self.open.awaiting_contact = !all_touch(labels, contacts);
             }
-            (Some(labels), Some(start)) => {
-                // A finger landing in the phase touches a little after its
-                // start: eq 13 needs all three.
-                if self.open.awaiting_contact && all_touch(labels, contacts) {
-                    self.open.prediction = self.predict(labels, contacts, load);
-                    self.open.awaiting_contact = false;
-                }
+            if let Some(start) = self.open.slip_start_rotation {
                 self.open.slip_rotation = rotation - start;
-                let dt = self.scene.dt_s();
-                for (slide, c) in self.open.slide_m.iter_mut().zip(contacts) {
-                    if c.touching {
-                        *slide += c.slip_velocity.norm() * dt;
-                    }
+            }
+            let dt = self.scene.dt_s();
+            for (slide, c) in self.open.slide_m.iter_mut().zip(contacts) {
+                if c.touching {
+                    *slide += c.slip_velocity.norm() * dt;
                 }
             }
-            _ => {}
         }
     }
 

@@ -78,17 +78,18 @@
 //! - How far the slip turns the bar. The room on the landing face between
 //!   where H lands and Q caps H's slide (eq 13: about 0.85 mm a degree at
 //!   r_f 5 mm on the 40 mm hexagon's 23 mm faces), and with it the slip:
-//!   the design expects 5 degrees and gets 3-4.5 (README, "What moves the
-//!   bar"). More F3theta turns farther but brings H onto Q, which lifts
+//!   the design plans 5 degrees, and the simulated bar turns 2-3 from
+//!   the pusher's first contact, short of eq 13's prediction (README,
+//!   "What moves the bar"). More F3theta turns farther but brings H onto Q, which lifts
 //!   beside it next: measured without the room's limit (8 seeds, 0.2 mm
 //!   placement noise), every run ended in a finger collision within 2-6
 //!   regrasps.
 //!
 //! What moves the bar, measured in twirl-sim (planar, 40 mm hexagon, r_f
 //! 5 mm, mu 0.5; README, "What moves the bar"): about 93 % of each
-//! regrasp's turn comes from the roll, the rest from the slip (3-4.5
-//! degrees, the pusher sliding, in every regrasp), a degree either way
-//! from the landing.
+//! regrasp's turn comes from the roll, 2-3 degrees from the slip (the
+//! pusher sliding, in every regrasp), up to 2 degrees from the landing and
+//! the turn before the pusher touches.
 //!
 //! # The sweep gait ([`Gait`], the comparison)
 //!
