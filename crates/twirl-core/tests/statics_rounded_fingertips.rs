@@ -37,10 +37,9 @@ fn slipping_case(
         .then_some((grasp, load))
 }
 
-#[test]
-fn the_centre_line_is_shallower_than_the_contacts_line() {
-    // Finger 1 12 mm behind finger 2 across a 40 mm bar, 5 mm fingertips:
-    // the contacts' line leans atan(12/40), the centres' atan(12/50).
+/// Finger 1 12 mm behind finger 2 across a 40 mm bar, finger 3 on finger
+/// 2's face, mu 0.5.
+fn offset_grasp() -> ([FaceContact; 3], GraspLoad) {
     let bar = Bar {
         width: 0.04,
         length: 0.08,
@@ -50,6 +49,14 @@ fn the_centre_line_is_shallower_than_the_contacts_line() {
         f1r: 1.0,
         f3: Vector2::new(0.0, 1.0),
     };
+    (grasp, load)
+}
+
+#[test]
+fn the_centre_line_is_shallower_than_the_contacts_line() {
+    // Finger 1 12 mm behind finger 2 across a 40 mm bar, 5 mm fingertips:
+    // the contacts' line leans atan(12/40), the centres' atan(12/50).
+    let (grasp, load) = offset_grasp();
     let point = SlipRotationModel::new(&grasp, &load).unwrap();
     let rounded = SlipRotationModel::rounded(&grasp, &load, 0.005).unwrap();
     assert!((point.r_o() - 0.04).abs() < 1e-7);
@@ -62,15 +69,7 @@ fn the_centre_line_is_shallower_than_the_contacts_line() {
 
 #[test]
 fn refuses_a_fingertip_radius_that_is_not_a_length() {
-    let bar = Bar {
-        width: 0.04,
-        length: 0.08,
-    };
-    let grasp = bar.grasp(-0.012, 0.0, 0.02, Side::WithFinger2, 0.5);
-    let load = GraspLoad {
-        f1r: 1.0,
-        f3: Vector2::new(0.0, 1.0),
-    };
+    let (grasp, load) = offset_grasp();
     for r_f in [-1e-3, f32::NAN, f32::INFINITY] {
         let e = SlipRotationModel::rounded(&grasp, &load, r_f).unwrap_err();
         assert!(

@@ -394,7 +394,7 @@ pub fn regrasp_message(frame: &LogFrame) -> Option<Regrasp> {
         predicted_slide_mm: predicted.map(|(_, mm)| mm),
         no_prediction_because,
         pusher,
-        pusher_slide_mm: pusher.and(r.pusher_slide_m.map(|m| m * 1e3)),
+        pusher_slide_mm: r.pusher_slide_m.map(|m| m * 1e3),
         no_pusher_because,
         slipped_finger,
         no_slipped_finger_because,

@@ -62,11 +62,11 @@ pub struct Report {
 }
 
 /// The `q`-quantile of sorted `values`, interpolated.
-fn quantile(sorted: &[u32], q: f64) -> Option<f64> {
+fn quantile<T: Copy + Into<f64>>(sorted: &[T], q: f64) -> Option<f64> {
     let last = sorted.len().checked_sub(1)?;
     let at = q * last as f64;
     let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
-    let (a, b) = (f64::from(sorted[lo]), f64::from(sorted[hi]));
+    let (a, b) = (sorted[lo].into(), sorted[hi].into());
     Some(a + (b - a) * (at - lo as f64))
 }
 
@@ -85,18 +85,13 @@ fn bin_report(bin: Bin, rows: &[&Row]) -> BinReport {
         .filter(|d| d.is_finite())
         .collect();
     displacement.sort_unstable_by(f64::total_cmp);
-    let median_displacement_mm = match displacement.len() {
-        0 => None,
-        n if n % 2 == 1 => Some(displacement[n / 2]),
-        n => Some(0.5 * (displacement[n / 2 - 1] + displacement[n / 2])),
-    };
     BinReport {
         bin,
         trials: rows.len(),
         censored: rows.iter().filter(|r| r.outcome.censored).count(),
         median_half_revolutions: quantile(&half, 0.5),
         quartiles: quantile(&half, 0.25).zip(quantile(&half, 0.75)),
-        median_displacement_mm,
+        median_displacement_mm: quantile(&displacement, 0.5),
         failures,
     }
 }

@@ -325,11 +325,12 @@ impl SlipRotationModel {
         let finger1_contact = centre1 + self.fingertip_radius * c1.normal();
         let contacts = [c1.moved_to(finger1_contact)?, *g2.contact(), *g3.contact()];
         let solution = solve_grasp_along(&contacts, &self.load, push)?;
+        let slip_distance = self.eq13(beta);
         Ok(RotatedGrasp {
             beta,
             finger1_contact,
-            slip_distance: self.eq13(beta),
-            slide: self.eq13(beta) - self.fingertip_radius * beta,
+            slip_distance,
+            slide: slip_distance - self.fingertip_radius * beta,
             solution,
         })
     }

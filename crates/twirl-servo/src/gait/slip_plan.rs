@@ -112,18 +112,19 @@ impl LandedGrasp {
     /// place the grasp (a fingertip off its face): the caller keeps its
     /// configured F3theta.
     pub fn tangential_for(&self, target_rad: f32, max_n: f32, room_m: f32) -> Option<f32> {
-        if let Err(SlipRotationError::Statics(_)) = self.predict(0.0) {
+        let at_zero = self.predict(0.0);
+        if let Err(SlipRotationError::Statics(_)) = at_zero {
             return None;
         }
-        let short = |f3t: f32| {
-            self.predict(f3t)
-                .is_ok_and(|p| p.turn_rad < target_rad && p.slide_m < room_m)
+        let is_short = |p: Result<PredictedSlip, SlipRotationError>| {
+            p.is_ok_and(|p| p.turn_rad < target_rad && p.slide_m < room_m)
         };
+        let short = |f3t: f32| is_short(self.predict(f3t));
         let (mut lo, mut hi) = (0.0, max_n);
         if short(hi) {
             return Some(hi);
         }
-        if !short(lo) {
+        if !is_short(at_zero) {
             return Some(lo);
         }
         for _ in 0..BISECTIONS {
