@@ -4,8 +4,8 @@
 mod support;
 
 use twirl_sim::{
-    FailureLimits, FailureMode, HandController, JointSensors, Mode, PinchGains, PinchHold,
-    Progress, Scene, SimConfig, Simulation, SlipLabels,
+    ControllerError, FailureLimits, FailureMode, HandController, JointSensors, Mode, PinchGains,
+    PinchHold, Progress, Scene, SimConfig, Simulation, SlipLabels,
 };
 
 fn pinch(config: &SimConfig) -> PinchHold {
@@ -45,7 +45,11 @@ impl HandController for Scripted {
         1e-3
     }
 
-    fn update(&mut self, time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+    fn update(
+        &mut self,
+        time_s: f64,
+        sensors: &JointSensors,
+    ) -> Result<[[f32; 3]; 3], ControllerError> {
         self.time_s = time_s;
         Ok(if time_s < self.release_s {
             self.hold.torques(sensors)
@@ -132,7 +136,7 @@ fn a_zero_controller_period_is_a_configuration_error() {
         fn period_s(&self) -> f32 {
             0.0
         }
-        fn update(&mut self, _: f64, _: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+        fn update(&mut self, _: f64, _: &JointSensors) -> Result<[[f32; 3]; 3], ControllerError> {
             Ok([[0.0; 3]; 3])
         }
     }

@@ -8,8 +8,9 @@ mod support;
 
 use twirl_servo::tendon::TendonError;
 use twirl_sim::{
-    BarTracker, FailureLimits, FailureMode, HandController, HandLayoutKind, JointSensors, Mode,
-    MotorMotion, PinchGains, PinchHold, Scene, SimConfig, Simulation, TendonConfig, Tendons,
+    BarTracker, ControllerError, FailureLimits, FailureMode, HandController, HandLayoutKind,
+    JointSensors, Mode, MotorMotion, PinchGains, PinchHold, Scene, SimConfig, Simulation,
+    TendonConfig, Tendons,
 };
 
 fn with_tendons(mode: Mode, layout: HandLayoutKind, tendons: TendonConfig) -> SimConfig {
@@ -135,7 +136,7 @@ impl HandController for Constant {
         1e-3
     }
 
-    fn update(&mut self, _: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+    fn update(&mut self, _: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], ControllerError> {
         // The tension sensors are there for the controller to read.
         assert!(sensors.tendon_tensions_n.is_some());
         Ok(self.0)

@@ -59,8 +59,16 @@ fn json_summary_has_the_issue_keys_with_their_types() {
     let failure = &s["failure"];
     assert!(
         failure.is_null()
-            || ["dropped", "yaw", "collision", "jammed", "diverged"]
-                .contains(&failure.as_str().unwrap()),
+            || [
+                "dropped",
+                "yaw",
+                "collision",
+                "finger_collision",
+                "jammed",
+                "diverged",
+                "unreachable",
+            ]
+            .contains(&failure.as_str().unwrap()),
         "{failure}"
     );
     // 0.6 s at the 1 ms step, unless a failure came first.

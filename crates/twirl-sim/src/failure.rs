@@ -48,6 +48,10 @@ pub enum FailureMode {
     Jammed,
     /// Non-finite or runaway state.
     Diverged,
+    /// The controller refused a set point outside a finger's reachable
+    /// workspace (inverse kinematics within the joint limits) before it
+    /// was commanded.
+    Unreachable,
 }
 
 impl fmt::Display for FailureMode {
@@ -59,6 +63,7 @@ impl fmt::Display for FailureMode {
             FailureMode::FingerCollision => "finger_collision",
             FailureMode::Jammed => "jammed",
             FailureMode::Diverged => "diverged",
+            FailureMode::Unreachable => "unreachable",
         })
     }
 }

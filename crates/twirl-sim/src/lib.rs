@@ -44,7 +44,8 @@ pub use observe::{CapsulePose, FingerShape};
 pub use scene::{BarPose, FingertipShape, JOINT_LIMIT_TOLERANCE_RAD, Scene};
 pub use sensors::{JointSensorConfig, JointSensorModel, JointSensors};
 pub use simulation::{
-    CommandedLoad, HandController, Progress, RegraspRecord, Simulation, SlipLabels, Summary,
+    CommandedLoad, ControllerError, HandController, Progress, RegraspRecord, Simulation,
+    SlipLabels, Summary,
 };
 pub use tactile::{FingertipFrame, TactileConfig, TactileReport, TactileSensor, TipCylinder};
 pub use tendon_config::TendonConfig;

@@ -18,6 +18,7 @@
 //! labels them); how far each fingertip slid on the bar during that phase
 //! (the integral of its contact's slip speed) and which slid most.
 
+use std::fmt;
 use std::time::Instant;
 
 use nalgebra::{Vector2, Vector3};
@@ -78,13 +79,50 @@ pub struct CommandedLoad {
     pub f3_n: Vector3<f32>,
 }
 
+/// Why a controller's tick stopped the run.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ControllerError {
+    /// It refused a set point outside a finger's reachable workspace
+    /// before commanding it (the run's failure `unreachable`).
+    Unreachable(String),
+    /// Anything else: a sensed value it refused, a servo error (the run's
+    /// failure `diverged`).
+    Failed(String),
+}
+
+impl fmt::Display for ControllerError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Unreachable(m) | Self::Failed(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for ControllerError {}
+
+impl From<String> for ControllerError {
+    fn from(message: String) -> Self {
+        Self::Failed(message)
+    }
+}
+
+impl From<&str> for ControllerError {
+    fn from(message: &str) -> Self {
+        Self::Failed(message.to_owned())
+    }
+}
+
 /// A controller of the hand: joint sensors in, joint torques out.
 pub trait HandController {
     /// Its period, s (run every round(period / dt) physics steps).
     fn period_s(&self) -> f32;
     /// One tick at simulated time `time_s`: joint torques, N m (thumb
     /// first, joint 1 first). An error stops the run.
-    fn update(&mut self, time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String>;
+    fn update(
+        &mut self,
+        time_s: f64,
+        sensors: &JointSensors,
+    ) -> Result<[[f32; 3]; 3], ControllerError>;
     /// Where it is in its gait; a static hold never leaves regrasp 0.
     fn progress(&self) -> Progress {
         Progress::default()
@@ -351,7 +389,17 @@ impl<C: HandController> Simulation<C> {
                     return self
                         .fail_diverged(time, "controller returned a non-finite torque".into());
                 }
-                Err(e) => return self.fail_diverged(time, format!("controller error: {e}")),
+                Err(ControllerError::Unreachable(detail)) => {
+                    self.failure = Some(Failure {
+                        mode: crate::failure::FailureMode::Unreachable,
+                        time_s: time,
+                        detail,
+                    });
+                    return;
+                }
+                Err(ControllerError::Failed(e)) => {
+                    return self.fail_diverged(time, format!("controller error: {e}"));
+                }
             }
         }
         self.scene.step();
@@ -593,7 +641,11 @@ impl HandController for crate::hold::PinchHold {
         1e-3
     }
 
-    fn update(&mut self, _time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+    fn update(
+        &mut self,
+        _time_s: f64,
+        sensors: &JointSensors,
+    ) -> Result<[[f32; 3]; 3], ControllerError> {
         Ok(self.torques(sensors))
     }
 }

@@ -40,7 +40,7 @@ use twirl_servo::tendon::{FingerTendons, TendonError, TensionServo};
 
 use crate::config_error::ConfigError;
 use crate::sensors::JointSensors;
-use crate::simulation::{HandController, Progress};
+use crate::simulation::{ControllerError, HandController, Progress};
 use crate::tendon_config::TendonConfig;
 use crate::tendon_motor::{FingerMotors, MotorMotion, MotorTendonParams};
 
@@ -180,7 +180,7 @@ impl Drive {
         inner: &mut C,
         time_s: f64,
         sensors: &JointSensors,
-    ) -> Result<[[f32; 3]; 3], String> {
+    ) -> Result<[[f32; 3]; 3], ControllerError> {
         let dt = self.last_time_s.map_or(0.0, |last| (time_s - last) as f32);
         self.last_time_s = Some(time_s);
         let routing = *self.fingers.routing.matrix();
@@ -200,7 +200,7 @@ impl Drive {
                     Ok(t) => self.desired_n[f] = t,
                     Err(e) => {
                         self.last_error = Some(e);
-                        return Err(format!("finger {f} tendons: {e}"));
+                        return Err(format!("finger {f} tendons: {e}").into());
                     }
                 }
             }
@@ -224,7 +224,11 @@ impl<C: HandController> HandController for Tendons<C> {
         }
     }
 
-    fn update(&mut self, time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+    fn update(
+        &mut self,
+        time_s: f64,
+        sensors: &JointSensors,
+    ) -> Result<[[f32; 3]; 3], ControllerError> {
         match &mut self.drive {
             Some(d) => d.tick(&mut self.inner, time_s, sensors),
             None => self.inner.update(time_s, sensors),

@@ -23,11 +23,13 @@
 
 use nalgebra::Vector3;
 use twirl_core::angle::wrap_angle;
+use twirl_core::finger::JointLimits;
 use twirl_servo::force_servo::{
     DistalHold, FingerSetpoint, ForceServo, HandInput, HandOutput, HandPose, ServoConfig,
 };
 use twirl_servo::gait::{
-    Gait, GaitConfig, GaitStatus, PaperConfig, PaperGait, Phase, Roles, Senses, StaticsLabels,
+    Gait, GaitConfig, GaitStatus, PaperConfig, PaperGait, Phase, Reach, Roles, Senses,
+    StaticsLabels, Workspace,
 };
 use twirl_servo::pose_estimate::{PoseEstimate, PoseEstimator};
 
@@ -38,7 +40,7 @@ use crate::line_contact::{LineContactGains, hold_line_contacts};
 use crate::object_pose::twirl_plane;
 use crate::scene::Scene;
 use crate::sensors::JointSensors;
-use crate::simulation::{HandController, Progress, SlipLabels};
+use crate::simulation::{ControllerError, HandController, Progress, SlipLabels};
 use crate::tactile::{FingertipFrame, TipCylinder};
 
 /// Fraction of the fingertip's polar angle the planar distal link follows.
@@ -98,6 +100,26 @@ pub struct TwirlController {
     tip_cylinder: TipCylinder,
     /// What the tactile reports are used for, when there are any.
     tactile_uses: TactileUses,
+    /// The fingers' reachable workspace every set point is checked
+    /// against before it is commanded (`None`: the axial layout, whose
+    /// fingertip lies flat along the bar, has no closed form for it).
+    workspace: Option<Workspace>,
+}
+
+/// The workspace the set points of a hand of `layout`, within `limits`,
+/// are checked against.
+fn workspace_for(
+    layout: HandLayoutKind,
+    limits: Option<JointLimits>,
+) -> Result<Option<Workspace>, String> {
+    let reach = match layout {
+        HandLayoutKind::Planar => Reach::Planar,
+        HandLayoutKind::StanfordJpl => Reach::StanfordJpl,
+        HandLayoutKind::Axial => return Ok(None),
+    };
+    Workspace::new(reach, limits)
+        .map(Some)
+        .map_err(|e| e.to_string())
 }
 
 /// The pose estimate and what it last gave.
@@ -195,7 +217,7 @@ impl TwirlController {
         gait_config: GaitConfig,
         period_s: f32,
     ) -> Result<Self, String> {
-        Self::new(
+        let mut c = Self::new(
             scene.setup(),
             config.hand.layout,
             scene.tip_cylinder(),
@@ -203,7 +225,9 @@ impl TwirlController {
             gait_config,
             period_s,
             WristGains::default(),
-        )
+        )?;
+        c.workspace = workspace_for(config.hand.layout, config.hand.joint_limits())?;
+        Ok(c)
     }
 
     /// A controller for the hand of `setup` (its fingertips' cylinder
@@ -254,6 +278,7 @@ impl TwirlController {
             pose: None,
             tip_cylinder,
             tactile_uses: TactileUses::default(),
+            workspace: workspace_for(layout, None)?,
         })
     }
 
@@ -384,7 +409,11 @@ impl HandController for TwirlController {
         self.period_s
     }
 
-    fn update(&mut self, _time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+    fn update(
+        &mut self,
+        _time_s: f64,
+        sensors: &JointSensors,
+    ) -> Result<[[f32; 3]; 3], ControllerError> {
         let input = HandInput::new(sensors.angles, sensors.velocities);
         let pose = self.servo.sense(&input).map_err(|e| format!("{e:?}"))?;
         let mut senses = Senses::from_pose(&pose);
@@ -406,6 +435,11 @@ impl HandController for TwirlController {
         };
         if let Some(along_bar) = &self.line_contacts {
             hold_line_contacts(&mut setpoints, along_bar, LineContactGains::default());
+        }
+        if let Some(workspace) = &self.workspace {
+            workspace
+                .check(self.servo.hand(), &pose, &setpoints, None)
+                .map_err(|e| ControllerError::Unreachable(e.to_string()))?;
         }
         let contacts = self.sensed_contact_points(&pose, sensors);
         let out = self

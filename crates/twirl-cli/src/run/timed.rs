@@ -9,7 +9,7 @@
 
 use std::time::Instant;
 
-use twirl_sim::{HandController, JointSensors, Progress};
+use twirl_sim::{ControllerError, HandController, JointSensors, Progress};
 
 /// The servo loop's timing so far.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -58,7 +58,11 @@ impl<C: HandController> HandController for Timed<C> {
         self.inner.period_s()
     }
 
-    fn update(&mut self, time_s: f64, sensors: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+    fn update(
+        &mut self,
+        time_s: f64,
+        sensors: &JointSensors,
+    ) -> Result<[[f32; 3]; 3], ControllerError> {
         let period = f64::from(self.inner.period_s());
         if let Some(last) = self.last_tick_s.replace(time_s) {
             self.timing.jitter_s = (time_s - last) - period;
@@ -89,7 +93,7 @@ mod tests {
         fn period_s(&self) -> f32 {
             self.0
         }
-        fn update(&mut self, _: f64, _: &JointSensors) -> Result<[[f32; 3]; 3], String> {
+        fn update(&mut self, _: f64, _: &JointSensors) -> Result<[[f32; 3]; 3], ControllerError> {
             Ok([[1.0; 3]; 3])
         }
     }

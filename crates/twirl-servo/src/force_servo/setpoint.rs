@@ -101,6 +101,36 @@ impl FingerSetpoint {
         frame.point_at(&self.target_coords()?)
     }
 
+    /// The point the set point holds the fingertip to, for an origin at
+    /// `origin_m` and the fingertip at `fingertip_m` (world, m): in each
+    /// spherical component with a stiffness, the target's coordinate; in a
+    /// component without one, where the fingertip is now, since only the
+    /// bias acts there and the target's coordinate pulls on nothing. With
+    /// every stiffness set it is [`Self::cartesian_target`]. Trig as there.
+    ///
+    /// # Errors
+    /// As [`Self::cartesian_target`], and a non-finite `fingertip_m`.
+    pub fn held_point(
+        &self,
+        origin_m: &Vector3<f32>,
+        fingertip_m: &Vector3<f32>,
+    ) -> Result<Vector3<f32>, SphericalError> {
+        let frame = SphericalFrame::at(*origin_m).with_orientation(self.orientation);
+        let target = self.target_coords()?;
+        let k = &self.spherical.stiffness;
+        if k.iter().all(|&k| k > 0.0) {
+            return frame.point_at(&target);
+        }
+        let now = frame.coords_of(fingertip_m, target.theta())?;
+        let pick = |k: f32, target: f32, now: f32| if k > 0.0 { target } else { now };
+        let held = SphericalCoords::from_angles(
+            pick(k.x, target.r(), now.r()).max(twirl_core::spherical::MIN_RADIUS_M),
+            pick(k.y, target.theta(), now.theta()),
+            pick(k.z, target.phi(), now.phi()),
+        )?;
+        frame.point_at(&held)
+    }
+
     /// Eq. 18 at the target: the bias force F_o as a world vector
     /// (`R^T K_s F_o`, K_s at the target): the force the finger exerts when
     /// it sits on its target. Trig as in [`Self::cartesian_target`].

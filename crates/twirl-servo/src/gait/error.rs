@@ -3,6 +3,7 @@
 use core::fmt;
 
 use nalgebra::Rotation3;
+use twirl_core::finger::InverseKinematicsError;
 use twirl_core::finite::{NotFinite, check_entries};
 use twirl_core::spherical::SphericalError;
 
@@ -38,6 +39,17 @@ pub enum GaitError {
         finger: usize,
         /// What is wrong with its set point.
         source: SphericalError,
+    },
+    /// A set point's target lies outside its finger's reachable workspace
+    /// (no posture within the joint limits reaches it): refused before it
+    /// is commanded ([`Workspace::check`](super::Workspace::check)).
+    Unreachable {
+        /// The finger (0, 1, 2).
+        finger: usize,
+        /// The set point's Cartesian target, world, m.
+        target: [f32; 3],
+        /// Why the inverse kinematics found no posture.
+        source: InverseKinematicsError,
     },
 }
 
@@ -86,6 +98,15 @@ impl fmt::Display for GaitError {
                 write!(f, "{what}: undefined for these fingertip positions")
             }
             Self::SetPoint { finger, source } => write!(f, "finger {finger} set point: {source}"),
+            Self::Unreachable {
+                finger,
+                target: [x, y, z],
+                source,
+            } => write!(
+                f,
+                "finger {finger} set point refused: its target ({x}, {y}, {z}) m is outside \
+                 the finger's workspace: {source}"
+            ),
         }
     }
 }
@@ -94,6 +115,7 @@ impl core::error::Error for GaitError {
     fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
         match self {
             Self::SetPoint { source, .. } => Some(source),
+            Self::Unreachable { source, .. } => Some(source),
             _ => None,
         }
     }

@@ -209,6 +209,13 @@
 //! }
 //! assert_eq!(gait.phase(), Phase::Roll);
 //! ```
+//!
+//! # Reach
+//! Either gait's set points can be checked against the fingers' reachable
+//! workspace before they are commanded ([`Workspace::check`]: inverse
+//! kinematics within the joint limits); the simulator's controller does so
+//! every tick and stops a run whose gait asks for a place no posture
+//! reaches.
 
 mod config;
 mod error;
@@ -217,6 +224,7 @@ mod paper;
 mod paper_config;
 mod plan;
 mod plane;
+mod reach;
 mod roles;
 mod senses;
 mod slip_plan;
@@ -227,6 +235,7 @@ pub use error::GaitError;
 pub use machine::{Gait, GaitStatus, SweepEnd};
 pub use paper::{PaperGait, PaperStatus};
 pub use paper_config::PaperConfig;
+pub use reach::{Reach, Workspace};
 pub use roles::{FixedFinger, Operation, Phase, Role, Roles, StaticsLabels};
 pub use senses::Senses;
 pub use slip_plan::{LandedGrasp, PredictedSlip};
