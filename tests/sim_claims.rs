@@ -311,17 +311,18 @@ fn pattern_errors(a: &twirl_sim::Summary, b: &twirl_sim::Summary) -> Vec<f32> {
 /// next phase of regrasping, bringing the finger back to nominal
 /// position." Under the paper gait it does not: the bar displaced 2 mm
 /// along the faces at the start stays displaced and the error grows, at
-/// r_f = 1 mm (the claim's near-negligible radius: 2.0 mm after the first
-/// regrasp, 5.0 after the second, a collision in the third) and at the
-/// gait's 5 mm (2.3, 3.4, 3.6, 4.2, 4.5, 7.0 mm, then a collision; the
-/// undisplaced run completes its 12). The gait steers the contacts' places
+/// r_f = 1 mm (the claim's near-negligible radius: 2.1, 2.4, 2.1, 3.1,
+/// 1.9, 4.4, 5.3 mm after each regrasp, then the fingers meet, two
+/// regrasps before the undisplaced run's own finger collision) and at the
+/// gait's 5 mm (2.4, 2.1, 2.2, 4.5, 5.1, 7.7, 5.4 mm, then the bar is
+/// dropped; the undisplaced run completes its 12). The gait steers the contacts' places
 /// along the faces only through the creep it plans from where it believes
 /// they are, and along the faces the joint sensors see nothing: it starts
 /// from the pattern's nominal place, so the displacement is never measured
 /// and never taken back.
 #[test]
 fn a_displacement_along_the_faces_is_not_taken_back_by_the_paper_gait() {
-    for (r_f, cap) in [(0.001, 7), (0.005, 8)] {
+    for (r_f, cap) in [(0.001, 9), (0.005, 8)] {
         let run = |shift| {
             support::paper_simulation(&displaced_paper_scene(r_f, shift), 0.05)
                 .run(cap as f64 * 2.0, cap)

@@ -2,10 +2,11 @@
 //! turned by the roll about the next higher finger and by the pusher's
 //! slip, with the hand started in the gait's pattern (as `twirl sim` does).
 
-use twirl_sim::{Mode, RegraspRecord, Scene, SimConfig, Summary};
+use twirl_servo::gait::Phase;
+use twirl_sim::{BarShape, GaitSettings, Mode, RegraspRecord, Scene, SimConfig, Summary};
 
 mod support;
-use support::{paper_scene, paper_simulation};
+use support::{paper_scene, paper_scene_of, paper_simulation, paper_simulation_with};
 
 fn twirl(config: &SimConfig, seconds: f64, regrasps: usize) -> Summary {
     twirl_within(config, seconds, regrasps, 0.0)
@@ -79,8 +80,8 @@ fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
 #[test]
 fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // The command line's run: 12 regrasps, fingers never pressing on each
-    // other, each regrasp 60 +- 10 degrees with at least 90 % of it from
-    // the roll and the slip.
+    // other, each regrasp 60 +- 10 degrees with at least 98 % of it from
+    // the roll and the slip (measured 99.3-99.4 %).
     let config = paper_scene(Mode::Planar);
     let s = twirl_within(&config, 24.0, 12, 0.05);
     assert_eq!(s.regrasps.len(), 12, "{:?}", s.failure);
@@ -88,39 +89,46 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     for r in &s.regrasps {
         assert!((50.0..70.0).contains(&r.rotation_deg), "{r:?}");
         let moved = r.roll_rotation_deg + r.slip_phase_rotation_deg;
-        assert!(moved >= 0.9 * r.rotation_deg, "{r:?}");
+        assert!(moved >= 0.98 * r.rotation_deg, "{r:?}");
     }
     // The paper's slip in every regrasp: section 2's finger 1 (the pusher)
     // is the finger that slides, and F3theta chosen at the landing with eq
     // 13 (on the grasp the joint sensors show) makes eq 13 apply each time.
-    // Measured from the pusher's first contact, the turn stops short of eq
+    // Measured from the pusher's first contact, the turn is 70-97 % of eq
     // 13's (with the fingertips' radius: F1r along the line between the
-    // centres, the bar turning about the fixed finger's centre) at 51-89 %
-    // of it, the cause not found (README, "What moves the bar"); the
-    // pusher's slide for the turn it makes is eq 13's within 30 % (0.87 to
-    // 1.27 times; scaled linearly from the predicted turn, exact to 2 % at
-    // these few degrees).
+    // centres, the bar turning about the fixed finger's centre), within the
+    // issue's max(1 degree, 30 %) in 10 of the 12 regrasps; the first,
+    // from the hand's starting pattern, 44 % of a 6.8-degree prediction.
+    // The pusher slides 0.72-0.83 times eq 13's slide for the turn it makes
+    // (scaled linearly from the predicted turn, exact to 2 % at these few
+    // degrees).
+    let mut within = 0;
     for r in &s.regrasps {
         assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
         let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
         let turn = r.slip_phase_rotation_deg;
-        assert!(turn > 1.5 && turn > 0.4 * beta && turn < beta, "{r:?}");
+        assert!(turn > 2.0 && turn > 0.4 * beta && turn < beta, "{r:?}");
+        if (turn - beta).abs() <= f64::max(1.0, 0.3 * beta) {
+            within += 1;
+        }
         let eq13 = f64::from(r.predicted_slide_m.unwrap()) * turn / beta;
         let slide = f64::from(r.slide_m[pusher_of(r.index)]);
         assert!((slide - eq13).abs() < 0.3 * eq13, "{r:?}");
         // The fixed and the disturbance fingers hardly slide (measured
-        // under 0.6 mm; the paper's "always the finger with its force
+        // 0.01-0.03 mm; the paper's "always the finger with its force
         // directed to the fixed finger").
         let labels = r.labels.unwrap();
         for f in [labels.fixed, labels.disturbance] {
-            assert!(r.slide_m[f] < 0.0007, "{r:?}");
+            assert!(r.slide_m[f] < 0.0001, "{r:?}");
         }
     }
-    // The second revolution leaves the bar's centre within 1 mm of where
-    // the first left it (measured 0.64 mm; the first, with the pattern
-    // settling, 5.8 mm).
+    assert!(within >= 10, "{within} of 12 within eq 13's tolerance");
+    // The second revolution leaves the bar's centre about 1 mm from where
+    // the first left it (measured 1.00 mm; the first, with the pattern
+    // settling, 5.6 mm; revolutions 3 to 5 of a 30-regrasp run 0.49, 0.86
+    // and 0.63 mm).
     let end_of = |k: usize| nalgebra::Vector3::from(s.regrasps[k].position_m);
-    assert!((end_of(11) - end_of(5)).norm() < 0.001, "{:?}", s.regrasps);
+    assert!((end_of(11) - end_of(5)).norm() < 0.0012, "{:?}", s.regrasps);
 }
 
 #[test]
@@ -149,10 +157,77 @@ fn eq_13_is_predicted_from_the_commanded_load_at_the_landing() {
 
 #[test]
 fn three_d_the_paper_gait_twirls_with_the_bar_free() {
+    // Free to move and yaw, the bar turns as in the plane: the pusher
+    // slides in every regrasp, eq 13 predicts each slip, and the roll and
+    // the slip make at least 98 % of each turn (measured 99.3-99.4 %).
     let config = paper_scene(Mode::ThreeD);
     let s = twirl(&config, 8.0, 4);
-    assert!(s.regrasps.len() >= 3, "{:?}", s.failure);
+    assert_eq!(s.regrasps.len(), 4, "{:?}", s.failure);
     for r in &s.regrasps {
         assert_paper_regrasp(r, 8.0);
+        assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
+        assert!(r.predicted_slip_rotation_deg.is_ok(), "{r:?}");
+        assert!(r.slip_phase_rotation_deg > 2.0, "{r:?}");
+        let moved = r.roll_rotation_deg + r.slip_phase_rotation_deg;
+        assert!(moved >= 0.98 * r.rotation_deg, "{r:?}");
+    }
+}
+
+/// The two-finger hold's shake in the roll over the first `regrasps`
+/// regrasps with the set points' damping `damping_ns_per_m`: the bar's
+/// angular velocity about its axis less its 50 ms running mean, RMS over
+/// every step of the roll phases, rad/s.
+fn roll_wobble(config: &SimConfig, damping_ns_per_m: f32, regrasps: usize) -> f64 {
+    let mut gait = GaitSettings::default();
+    gait.paper.damping_ns_per_m = damping_ns_per_m;
+    let mut sim = paper_simulation_with(config, 0.0, &gait);
+    let dt = config.physics.dt_s;
+    let (mut mean, mut sum, mut n) = (0.0f64, 0.0f64, 0u32);
+    while sim.failure().is_none() && sim.regrasps().len() < regrasps && sim.scene().time_s() < 10.0
+    {
+        sim.step();
+        if sim.controller().paper_gait().unwrap().phase() == Phase::Roll {
+            let w = f64::from(sim.scene().bar_pose().angular_velocity.z);
+            mean += (w - mean) * f64::from(dt) / 0.05;
+            sum += (w - mean).powi(2);
+            n += 1;
+        }
+    }
+    assert!(sim.failure().is_none() && n > 0, "{:?}", sim.failure());
+    (sum / f64::from(n)).sqrt()
+}
+
+#[test]
+fn the_rolls_two_finger_hold_does_not_shake() {
+    // The roll turns the bar at about 1 rad/s. With the set points damped
+    // at 2 N s/m (the gait's former default) the hold shook at about 22 Hz
+    // from the second regrasp on, its swing growing through each roll to 4
+    // rad/s (1.8 rad/s RMS about the running mean); at the default 5 the
+    // shake is gone (0.15 rad/s RMS, the roll's own ramps).
+    let config = paper_scene(Mode::Planar);
+    let shaken = roll_wobble(&config, 2.0, 3);
+    assert!(shaken > 1.0, "{shaken} rad/s");
+    assert_eq!(GaitSettings::default().paper.damping_ns_per_m, 5.0);
+    let steady = roll_wobble(&config, 5.0, 3);
+    assert!(steady < 0.3, "{steady} rad/s");
+}
+
+#[test]
+fn the_rectangle_twirls_sixty_degrees_a_regrasp() {
+    // Sixty degrees a regrasp follows from the role cycle, not the
+    // hexagon: one parallel face pair is held for good and is back at its
+    // world angle (its two faces swapped) after half a turn, when the three
+    // roles are back too, three regrasps later. The 60 x 40 mm rectangle,
+    // pinched across its 40 mm, twirls so (measured 57-62 degrees each).
+    let mut config = SimConfig::for_mode(Mode::Planar);
+    config.bar.shape = BarShape::Rectangle {
+        width_m: 0.06,
+        height_m: 0.04,
+    };
+    let s = twirl_within(&paper_scene_of(config), 12.0, 6, 0.05);
+    assert_eq!(s.regrasps.len(), 6, "{:?}", s.failure);
+    for r in &s.regrasps {
+        assert!((r.rotation_deg - 60.0).abs() < 10.0, "{r:?}");
+        assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
     }
 }

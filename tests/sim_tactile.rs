@@ -3,7 +3,7 @@
 //! What each use of the reports changes is measured in the README's tactile
 //! section; these tests pin what must hold whatever the numbers: a sensor
 //! that feels nothing changes nothing, and the default uses leave the twirl
-//! as the open-loop run has it while the pose estimate improves.
+//! as the open-loop run has it, the pose estimate no worse.
 
 use twirl_sim::{
     FailureLimits, GaitSettings, SimConfig, Simulation, TactileConfig, TactileUses, TwirlController,
@@ -50,8 +50,8 @@ fn a_sensor_that_feels_nothing_leaves_the_twirl_bit_for_bit() {
         },
         ..GaitSettings::default()
     };
-    let a = run(&open, &GaitSettings::default(), 4.6);
-    let b = run(&numb, &gait, 4.6);
+    let a = run(&open, &GaitSettings::default(), 4.9);
+    let b = run(&numb, &gait, 4.9);
     assert_eq!(a.regrasps().len(), 3, "{:?}", a.failure());
     assert_eq!(b.tactile_report().unwrap().contacts, [None; 3]);
     assert_eq!(a.regrasps(), b.regrasps());
@@ -60,52 +60,55 @@ fn a_sensor_that_feels_nothing_leaves_the_twirl_bit_for_bit() {
 
 /// The default uses (the estimate anchors a landing finger once it is
 /// felt; the servo and the gait as without a sensor) twirl exactly as the
-/// open-loop run, and the estimate's angle and its place across the held
-/// faces are closer to the truth: it no longer takes a hovering fingertip
-/// for a contact.
+/// open-loop run, and the estimate is no worse. With the roll's hold
+/// damped, the open-loop landings end with the pusher on its face, so the
+/// estimate anchors it at the same moment either way (earlier, with the
+/// hold shaking, a landing bounced off and the sensor halved the angle's
+/// error).
 #[test]
-fn the_default_uses_keep_the_twirl_and_sharpen_the_estimate() {
+fn the_default_uses_keep_the_twirl_and_the_estimate() {
     let open = paper_scene(twirl_sim::Mode::Planar);
     let felt = with_tactile(&open, TactileConfig::default());
     let gait = GaitSettings::default();
-    let a = run(&open, &gait, 4.6);
-    let b = run(&felt, &gait, 4.6);
+    let a = run(&open, &gait, 4.9);
+    let b = run(&felt, &gait, 4.9);
     assert_eq!(a.regrasps(), b.regrasps());
     assert_eq!(a.regrasps().len(), 3, "{:?}", a.failure());
     let error = |sim: &Simulation<TwirlController>| sim.summary().pose_estimate_error.unwrap();
     let (blind, sensed) = (error(&a), error(&b));
     assert!(
-        sensed.angle_rad.rms < 0.6 * blind.angle_rad.rms,
+        sensed.angle_rad.rms <= 1.01 * blind.angle_rad.rms,
         "{sensed:?} against {blind:?}"
     );
     assert!(
-        sensed.across_m.rms < 0.7 * blind.across_m.rms,
+        sensed.across_m.rms <= 1.01 * blind.across_m.rms,
         "{sensed:?} against {blind:?}"
     );
 }
 
-/// Why `land_on_touch` costs regrasps (README, "Tactile sensing"): the
-/// open-loop landing ends with the pusher just off its face (the impact
-/// pushed the bar away and the landing's world-fixed target holds the
-/// fingertip back), and the slip's push brings it back on.
+/// The open-loop landing ends with the pusher on its face: with the
+/// roll's hold damped (`gait.paper.damping_ns_per_m`, 5 N s/m) the
+/// landing finger no longer strikes a shaking bar and bounces off, as it
+/// did at 2 N s/m in every landing, so waiting for the sensor to feel the
+/// bar (`land_on_touch`) waits for nothing.
 #[test]
-fn open_loop_landings_end_with_the_pusher_off_its_face() {
+fn open_loop_landings_end_with_the_pusher_on_its_face() {
     use twirl_servo::gait::Phase;
     let config = paper_scene(twirl_sim::Mode::Planar);
     let scene = twirl_sim::Scene::new(&config).unwrap();
     let gait = GaitSettings::default();
     let controller = TwirlController::for_gait(&scene, &config, &gait, 1e-3).unwrap();
     let mut sim = Simulation::new(&config, controller, FailureLimits::default()).unwrap();
-    let (mut landings, mut off, mut on_in_slip) = (0, 0, 0);
+    let (mut landings, mut on, mut on_in_slip) = (0, 0, 0);
     let mut phase = Phase::Lift;
-    while sim.failure().is_none() && sim.scene().time_s() < 4.6 {
+    while sim.failure().is_none() && sim.scene().time_s() < 4.9 {
         sim.step();
         let paper = sim.controller().paper_gait().unwrap();
         let h = paper.roles().h;
         let touching = sim.scene().contacts()[h].touching;
         if phase == Phase::Land && paper.phase() == Phase::Slip {
             landings += 1;
-            off += usize::from(!touching);
+            on += usize::from(touching);
         }
         if paper.phase() == Phase::Slip && paper.phase_time_s() > 0.1 && touching {
             on_in_slip += 1;
@@ -113,7 +116,7 @@ fn open_loop_landings_end_with_the_pusher_off_its_face() {
         phase = paper.phase();
     }
     assert_eq!(landings, 3);
-    assert_eq!(off, 3, "pusher off its face at the slip's start");
+    assert_eq!(on, 3, "pusher on its face at the slip's start");
     assert!(
         on_in_slip > 100,
         "and on it in the slip: {on_in_slip} steps"

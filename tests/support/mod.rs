@@ -75,7 +75,11 @@ pub fn assert_planar_target(s: &Summary) {
 /// The scene `twirl sim` builds for the paper gait in `mode`: the
 /// pattern's first contacts and distal leans.
 pub fn paper_scene(mode: Mode) -> SimConfig {
-    let mut config = SimConfig::for_mode(mode);
+    paper_scene_of(SimConfig::for_mode(mode))
+}
+
+/// [`paper_scene`] from `config`'s bar and hand.
+pub fn paper_scene_of(mut config: SimConfig) -> SimConfig {
     let settings = twirl_sim::GaitSettings::default();
     let section = config.validate_fields().unwrap();
     config.hand.contacts = Some(
@@ -93,9 +97,21 @@ pub fn paper_simulation(
     config: &SimConfig,
     finger_collision_n: f32,
 ) -> twirl_sim::Simulation<twirl_sim::TwirlController> {
+    paper_simulation_with(
+        config,
+        finger_collision_n,
+        &twirl_sim::GaitSettings::default(),
+    )
+}
+
+/// [`paper_simulation`] with the gait settings `gait`.
+pub fn paper_simulation_with(
+    config: &SimConfig,
+    finger_collision_n: f32,
+    gait: &twirl_sim::GaitSettings,
+) -> twirl_sim::Simulation<twirl_sim::TwirlController> {
     let scene = twirl_sim::Scene::new(config).unwrap();
-    let gait = twirl_sim::GaitSettings::default();
-    let controller = twirl_sim::TwirlController::for_gait(&scene, config, &gait, 1e-3).unwrap();
+    let controller = twirl_sim::TwirlController::for_gait(&scene, config, gait, 1e-3).unwrap();
     let limits = twirl_sim::FailureLimits {
         jam_time_s: 3.0,
         wrong_face_deg: twirl_sim::WRONG_FACE_DEG,

@@ -84,6 +84,8 @@ pub struct PaperSettings {
     /// The friction coefficient the controller assumes at every contact
     /// (it is never told the simulator's).
     pub nominal_mu: f32,
+    /// Damping of every set point (eq 19's k_v), N s/m.
+    pub damping_ns_per_m: f32,
 }
 
 impl Default for PaperSettings {
@@ -101,6 +103,7 @@ impl Default for PaperSettings {
             landing_tilt_deg: c.landing_tilt_rad.to_degrees(),
             roll_time_s: c.roll_time_s,
             nominal_mu: c.nominal_mu,
+            damping_ns_per_m: c.damping_ns_per_m,
         }
     }
 }
@@ -325,6 +328,7 @@ pub fn paper_config(
         landing_offset_m: settings.landing_offset_m,
         landing_tilt_rad: settings.landing_tilt_deg.to_radians(),
         roll_time_s: settings.roll_time_s,
+        damping_ns_per_m: settings.damping_ns_per_m,
         pivot_offset_m: pivot_offset(scene),
         ..defaults
     };

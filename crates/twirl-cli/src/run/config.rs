@@ -152,6 +152,12 @@ impl RunConfig {
             ("gait.paper.roll_time_s", p.roll_time_s, 0.0, f32::MAX),
             ("gait.paper.nominal_mu", p.nominal_mu, 0.0, f32::MAX),
             (
+                "gait.paper.damping_ns_per_m",
+                p.damping_ns_per_m,
+                0.0,
+                f32::MAX,
+            ),
+            (
                 "gait.paper.landing_offset_m",
                 p.landing_offset_m,
                 0.0,
@@ -492,6 +498,11 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "gait.paper.nominal_mu",
         "The friction coefficient the controller assumes (never the simulator's).",
+    ),
+    (
+        "gait.paper.damping_ns_per_m",
+        "Damping of every set point (eq 19's k_v), N s/m; below about 4 the roll's \
+         two-finger hold wobbles.",
     ),
     (
         "gait.tactile",

@@ -14,8 +14,11 @@
 //! other finger on H's face) and Q (alone on the opposite face); next
 //! regrasp H becomes P, Q becomes H, P becomes Q ([`Roles::next`]).
 //! Defaults: H = 2, P = 1, Q = 0 (the thumb alone), counter-clockwise.
-//! Sixty degrees a regrasp is forced by the three-finger role cycle on a
-//! hexagon's face pair, and kept on other bars.
+//! Sixty degrees a regrasp follows from that role cycle, whatever the bar:
+//! the face pair is back at its world angle, its faces swapped, after half
+//! a turn, and the three roles are back after three regrasps, so each
+//! turns 180 / 3 degrees (the 60 x 40 mm rectangle too:
+//! `tests/sim_paper.rs`).
 //!
 //! # The paper gait ([`PaperGait`], the default)
 //!

@@ -128,7 +128,12 @@ pub struct PaperConfig {
     pub fixed_stiffness_n_per_m: f32,
     /// Stiffness of a moving finger (H's travel, the roll), N/m.
     pub move_stiffness_n_per_m: f32,
-    /// Damping of every set point, N s/m.
+    /// Damping of every set point, N s/m (eq 19's k_v). 5 by default: at
+    /// 2 the two-finger hold of the roll wobbles, the bar turning back and
+    /// forth at about 22 Hz with a swing growing through the roll to 4
+    /// rad/s, and that shake, not the statics, decided where the slips
+    /// stopped; from 4 up it is gone (the README's "What moves the bar"
+    /// gives the sweep; `tests/sim_paper.rs` the shake).
     pub damping_ns_per_m: f32,
     /// How long a finger's command takes to move from one operation to
     /// the next, s.
@@ -215,7 +220,7 @@ impl Default for PaperConfig {
             pusher_gap_m: 0.0005,
             fixed_stiffness_n_per_m: 2000.0,
             move_stiffness_n_per_m: 400.0,
-            damping_ns_per_m: 2.0,
+            damping_ns_per_m: 5.0,
             ramp_time_s: 0.05,
             lift_time_s: 0.1,
             lift_distance_m: 0.006,
