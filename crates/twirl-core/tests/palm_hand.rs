@@ -161,3 +161,45 @@ fn inverse_kinematics_within_the_limits_round_trips_round_the_posture() {
         }
     }
 }
+
+#[test]
+fn no_finger_reaches_a_face_across_the_bar() {
+    // Figure 3-3's role cycle brings each finger round to the other side of
+    // the bar in turn. On this palm no finger can get there: every joint 1
+    // stands 60 mm off the palm's centre line on its own side, and a servo
+    // point on a face across the bar lies 74-85 mm from its axis and 86 mm
+    // below joint 2, 113 mm or more from it, past the 100 mm of the middle
+    // link and l_f together, at any joint angles, limits or none. (Each
+    // finger reaches its own face; fingers 1 and 2, 6 mm either side of the
+    // thumb's line, also the face beside it, their distal links tilted 23
+    // degrees off the bar.)
+    let layout = StanfordJplPalmLayout::default();
+    let hand = layout.hand().unwrap();
+    let reach_of = layout.dimensions.fingertip_radius + 0.5 * layout.bar_across_flats;
+    for (i, f) in hand.fingers.iter().enumerate() {
+        let side = f.base_position.y.signum();
+        let mut across = 0;
+        for k in 0..6 {
+            let angle = (60.0 * k as f32 - 90.0).to_radians();
+            let normal = Vector3::new(angle.cos(), angle.sin(), 0.0);
+            if normal.y * side >= 0.0 {
+                continue;
+            }
+            across += 1;
+            let servo_point = normal * reach_of + Vector3::z() * layout.contact_height;
+            for elbow in [ElbowBranch::Flexed, ElbowBranch::Extended] {
+                let reached = f.inverse_kinematics_stanford_jpl(&servo_point, elbow);
+                assert!(
+                    matches!(
+                        reached,
+                        Err(InverseKinematicsError::OutOfReach { .. }
+                            | InverseKinematicsError::OutOfPlane { .. })
+                    ),
+                    "finger {i}, face at {} degrees: {reached:?}",
+                    angle.to_degrees()
+                );
+            }
+        }
+        assert_eq!(across, 3, "finger {i}");
+    }
+}

@@ -31,6 +31,13 @@
 //! contacts at the bar's middle and l_f = 5 cm, an 8 cm bar leaves 1 cm
 //! between its end and joint 3 (a 4 mm link radius and 6 mm to spare) and
 //! 3 cm beyond the fingertip's end: a 5 cm line contact.
+//!
+//! What the layout cannot do: bring a finger round to the other side of
+//! the bar. Each joint 1 stands `mount_offset` off the centre line on its
+//! own side, and no joint angles put a fingertip on a face across the bar
+//! (`tests/palm_hand.rs`, `no_finger_reaches_a_face_across_the_bar`), so
+//! the paper gait's role cycle, in which every finger takes every face of
+//! the held pair in turn, cannot run on it.
 
 use core::f32::consts::PI;
 
