@@ -202,14 +202,17 @@ fn the_rolls_two_finger_hold_does_not_shake() {
     // The roll turns the bar at about 1 rad/s. With the set points damped
     // at 2 N s/m (the gait's former default) the hold shook at about 22 Hz
     // from the second regrasp on, its swing growing through each roll to 4
-    // rad/s (1.8 rad/s RMS about the running mean); at the default 5 the
-    // shake is gone (0.15 rad/s RMS, the roll's own ramps).
+    // rad/s (1.8 rad/s RMS about the running mean); at 3 it is gone
+    // (0.19) and at the default 5 too (0.15 rad/s RMS, the roll's own
+    // ramps).
     let config = paper_scene(Mode::Planar);
     let shaken = roll_wobble(&config, 2.0, 3);
     assert!(shaken > 1.0, "{shaken} rad/s");
     assert_eq!(GaitSettings::default().paper.damping_ns_per_m, 5.0);
-    let steady = roll_wobble(&config, 5.0, 3);
-    assert!(steady < 0.3, "{steady} rad/s");
+    for damping in [3.0, 5.0] {
+        let steady = roll_wobble(&config, damping, 3);
+        assert!(steady < 0.3, "{damping} N s/m: {steady} rad/s");
+    }
 }
 
 #[test]

@@ -129,14 +129,15 @@ pub struct GaitSettings {
 pub struct TactileUses {
     /// The servo applies each finger's force at its sensed contact (eq
     /// 20 with eq 22's J' there, the error of eqs 21-22 removed) instead
-    /// of at the assumed one. Off by default: measured in the README's
-    /// tactile section, the paper gait, whose forces were chosen with the
-    /// assumed contact, twirls fewer regrasps with it.
+    /// of at the assumed one. Off by default: the paper gait's forces were
+    /// chosen with the assumed contact; measured in the README's tactile
+    /// section, it neither costs nor buys a regrasp at 0.2 mm of placement
+    /// error.
     pub servo_contact: bool,
     /// The paper gait ends a landing when the landing finger feels the
     /// bar (twirl-servo's `PaperConfig::land_on_touch`). Off by default:
-    /// measured, it waits out most landings (the fingertip hovers just off
-    /// the face until the slip's push).
+    /// the open-loop landing already ends on the face (README, tactile
+    /// section).
     pub land_on_touch: bool,
     /// The pose estimate anchors a landing finger to its face only once
     /// its sensor feels the bar, instead of when the gait's slip begins.

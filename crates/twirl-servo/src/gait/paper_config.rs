@@ -164,12 +164,10 @@ pub struct PaperConfig {
     /// With tactile sensing ([`Senses::tactile`](super::Senses)): end a
     /// landing only once the landing finger's sensor reports its contact
     /// (or at `land_max_time_s`), instead of when its fingertip reaches
-    /// the face where the dead reckoning puts it. Off by default: measured
-    /// in the README's tactile section, the landing finger's impact pushes
-    /// the bar away and the landing's world-fixed target then holds the
-    /// fingertip just off the face, so the rule waits out most landings;
-    /// the slip's push, which has no radial stiffness, is what brings the
-    /// pusher back onto the face (the umbrella's `tests/sim_tactile.rs`).
+    /// the face where the dead reckoning puts it. Off by default: the
+    /// open-loop landing already ends with the fingertip on the face (the
+    /// umbrella's `tests/sim_tactile.rs`), and in the README's tactile
+    /// section the rule neither costs nor buys a regrasp.
     pub land_on_touch: bool,
     /// How long the disturbance force takes to build up, s.
     pub disturbance_ramp_s: f32,
