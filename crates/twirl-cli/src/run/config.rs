@@ -501,8 +501,8 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "gait.paper.damping_ns_per_m",
-        "Damping of every set point (eq 19's k_v), N s/m; below about 4 the roll's \
-         two-finger hold wobbles.",
+        "Damping of every set point (eq 19's k_v), N s/m; below about 3 the roll's \
+         two-finger hold shakes.",
     ),
     (
         "gait.tactile",
