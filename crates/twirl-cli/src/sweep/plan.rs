@@ -2,8 +2,9 @@
 //!
 //! The grid is the product of the `values` and `switch` fields (the first field varying
 //! slowest), each point run `repeats` times: trial `id = point * repeats + repeat`. Trial
-//! `id`'s seed is the `id`-th number of the SplitMix64 stream of the spec's seed, so a
-//! trial is the same whichever shard, machine or order runs it. The seed sets the trial's
+//! `id`'s seed is the `id`-th number of the SplitMix64 stream of the spec's seed (with
+//! `sweep.paired`, the `repeat`-th: every point's `r`-th trial the same seed), so a trial
+//! is the same whichever shard, machine or order runs it. The seed sets the trial's
 //! random draws (Xoshiro256++, in the spec's order of fields) and its `sim.seed`.
 
 use rand::SeedableRng;
@@ -175,7 +176,12 @@ fn builds_with_another_seed(config: &RunConfig, seed: u64) -> bool {
 }
 
 fn trial(spec: &Spec, reference: &Table, axes: &[Vec<Value>], id: u64) -> Result<Trial, SpecError> {
-    let seed = trial_seed(spec.seed, id);
+    let stream_index = if spec.paired {
+        id % u64::from(spec.repeats)
+    } else {
+        id
+    };
+    let seed = trial_seed(spec.seed, stream_index);
     let values = draws(spec, axes, id, seed);
     let pairs: Vec<(&Param, &[Value])> = spec
         .params
@@ -290,6 +296,35 @@ mod tests {
         }
         // Drawn again, the same trials.
         assert_eq!(plan(&s).unwrap(), p);
+    }
+
+    #[test]
+    fn paired_trials_share_their_seed_and_draws_across_the_grid() {
+        let text = |paired: bool| {
+            format!(
+                "[sweep]\nrepeats = 3\nseed = 9\nmax_regrasps = 2\npaired = {paired}\n\
+                 [[param]]\nfield = \"sim.hand.placement_noise_m\"\nvalues = [0.0, 0.0001]\n\
+                 [[param]]\nfield = \"sim.hand.friction[1]\"\nuniform = [0.3, 0.7]\n"
+            )
+        };
+        let paired = plan(&spec(&text(true))).unwrap();
+        assert_eq!(paired.trials.len(), 6);
+        for t in &paired.trials {
+            // The r-th repeat of every grid point: trial r of the stream.
+            let twin = &paired.trials[(t.id as usize + 3) % 6];
+            assert_eq!(t.seed, trial_seed(9, t.id % 3), "{t:?}");
+            assert_eq!(t.seed, twin.seed);
+            assert_eq!(t.config.sim.seed, twin.config.sim.seed);
+            assert_eq!(t.values[1], twin.values[1], "the same draw");
+            assert_ne!(t.values[0], twin.values[0], "at another grid point");
+        }
+        let repeats: Vec<u64> = paired.trials[..3].iter().map(|t| t.seed).collect();
+        assert!(repeats[0] != repeats[1] && repeats[1] != repeats[2]);
+        // Unpaired, every trial has its own.
+        let own = plan(&spec(&text(false))).unwrap();
+        for t in &own.trials {
+            assert_eq!(t.seed, trial_seed(9, t.id));
+        }
     }
 
     #[test]

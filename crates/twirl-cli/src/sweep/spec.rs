@@ -60,6 +60,7 @@ struct SweepTable {
     base: Option<PathBuf>,
     repeats: u32,
     seed: u64,
+    paired: bool,
     max_regrasps: u32,
     shards: Option<u32>,
 }
@@ -70,6 +71,7 @@ impl Default for SweepTable {
             base: None,
             repeats: 1,
             seed: 0,
+            paired: false,
             max_regrasps: DEFAULT_MAX_REGRASPS,
             shards: None,
         }
@@ -141,6 +143,10 @@ pub struct Spec {
     pub repeats: u32,
     /// The seed every trial's seed follows from.
     pub seed: u64,
+    /// Whether every grid point's `r`-th repeat takes the same seed (and so the same
+    /// random draws and `sim.seed`), making the points' trials pairs of one another;
+    /// otherwise every trial has its own.
+    pub paired: bool,
     /// The regrasps a trial runs to at most.
     pub max_regrasps: u32,
     /// The shards of an indexed batch job, if the spec says.
@@ -247,6 +253,7 @@ impl Spec {
             base,
             repeats: sweep.repeats,
             seed: sweep.seed,
+            paired: sweep.paired,
             max_regrasps: sweep.max_regrasps,
             shards: sweep.shards,
             config,
