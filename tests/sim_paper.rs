@@ -234,3 +234,45 @@ fn the_rectangle_twirls_sixty_degrees_a_regrasp() {
         assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
     }
 }
+
+/// The largest slide of the fixed and the disturbance fingers over the
+/// first `regrasps` slips, m, with the set points damped at
+/// `damping_ns_per_m`, the servo ticking every `period_s` on a physics
+/// step of `dt_s`.
+fn other_fingers_slide(damping_ns_per_m: f32, period_s: f32, dt_s: f32, regrasps: usize) -> f32 {
+    let mut config = paper_scene(Mode::Planar);
+    config.physics.dt_s = dt_s;
+    let mut gait = GaitSettings::default();
+    gait.paper.damping_ns_per_m = damping_ns_per_m;
+    let scene = Scene::new(&config).unwrap();
+    let controller =
+        twirl_sim::TwirlController::for_gait(&scene, &config, &gait, period_s).unwrap();
+    let limits = twirl_sim::FailureLimits {
+        jam_time_s: 3.0,
+        wrong_face_deg: twirl_sim::WRONG_FACE_DEG,
+        ..twirl_sim::FailureLimits::default()
+    };
+    let s = twirl_sim::Simulation::new(&config, controller, limits)
+        .unwrap()
+        .run(2.0 * regrasps as f64, regrasps);
+    assert_eq!(s.regrasps.len(), regrasps, "{:?}", s.failure);
+    s.regrasps
+        .iter()
+        .map(|r| {
+            let l = r.labels.unwrap();
+            r.slide_m[l.fixed].max(r.slide_m[l.disturbance])
+        })
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn the_shake_is_the_dampings_not_the_servo_rates() {
+    // Under the shake the fixed and disturbance fingers slide in the
+    // slips (up to 0.6 mm at 2 N s/m), steady they barely do (0.03 mm).
+    // Twice the servo rate on half the physics step does not cure it at
+    // 2 N s/m; at 5 N s/m half the servo rate keeps it cured.
+    let shaking_fast = other_fingers_slide(2.0, 0.5e-3, 0.5e-3, 3);
+    assert!(shaking_fast > 0.3e-3, "2 N s/m at 2 kHz: {shaking_fast} m");
+    let steady_slow = other_fingers_slide(5.0, 2e-3, 1e-3, 3);
+    assert!(steady_slow < 0.1e-3, "5 N s/m at 500 Hz: {steady_slow} m");
+}
