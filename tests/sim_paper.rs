@@ -180,7 +180,7 @@ fn three_d_the_paper_gait_twirls_with_the_bar_free() {
 fn roll_wobble(config: &SimConfig, damping_ns_per_m: f32, regrasps: usize) -> f64 {
     let mut gait = GaitSettings::default();
     gait.paper.damping_ns_per_m = damping_ns_per_m;
-    let mut sim = paper_simulation_with(config, 0.0, &gait);
+    let mut sim = paper_simulation_with(config, 0.0, &gait, 1e-3);
     let dt = config.physics.dt_s;
     let (mut mean, mut sum, mut n) = (0.0f64, 0.0f64, 0u32);
     while sim.failure().is_none() && sim.regrasps().len() < regrasps && sim.scene().time_s() < 10.0
@@ -244,17 +244,8 @@ fn other_fingers_slide(damping_ns_per_m: f32, period_s: f32, dt_s: f32, regrasps
     config.physics.dt_s = dt_s;
     let mut gait = GaitSettings::default();
     gait.paper.damping_ns_per_m = damping_ns_per_m;
-    let scene = Scene::new(&config).unwrap();
-    let controller =
-        twirl_sim::TwirlController::for_gait(&scene, &config, &gait, period_s).unwrap();
-    let limits = twirl_sim::FailureLimits {
-        jam_time_s: 3.0,
-        wrong_face_deg: twirl_sim::WRONG_FACE_DEG,
-        ..twirl_sim::FailureLimits::default()
-    };
-    let s = twirl_sim::Simulation::new(&config, controller, limits)
-        .unwrap()
-        .run(2.0 * regrasps as f64, regrasps);
+    let s =
+        paper_simulation_with(&config, 0.0, &gait, period_s).run(2.0 * regrasps as f64, regrasps);
     assert_eq!(s.regrasps.len(), regrasps, "{:?}", s.failure);
     s.regrasps
         .iter()

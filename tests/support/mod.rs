@@ -101,17 +101,20 @@ pub fn paper_simulation(
         config,
         finger_collision_n,
         &twirl_sim::GaitSettings::default(),
+        1e-3,
     )
 }
 
-/// [`paper_simulation`] with the gait settings `gait`.
+/// [`paper_simulation`] with the gait settings `gait`, the controller
+/// ticking every `period_s`.
 pub fn paper_simulation_with(
     config: &SimConfig,
     finger_collision_n: f32,
     gait: &twirl_sim::GaitSettings,
+    period_s: f32,
 ) -> twirl_sim::Simulation<twirl_sim::TwirlController> {
     let scene = twirl_sim::Scene::new(config).unwrap();
-    let controller = twirl_sim::TwirlController::for_gait(&scene, config, gait, 1e-3).unwrap();
+    let controller = twirl_sim::TwirlController::for_gait(&scene, config, gait, period_s).unwrap();
     let limits = twirl_sim::FailureLimits {
         jam_time_s: 3.0,
         wrong_face_deg: twirl_sim::WRONG_FACE_DEG,

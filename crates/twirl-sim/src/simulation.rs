@@ -31,7 +31,7 @@ use crate::bar_truth::BarTracker;
 use crate::config::SimConfig;
 use crate::config_error::ConfigError;
 use crate::contact_truth::FingerContact;
-use crate::failure::{Failure, FailureLimits, FailureMonitor};
+use crate::failure::{Failure, FailureLimits, FailureMode, FailureMonitor};
 use crate::object_pose::{PoseErrorSummary, PoseErrorTracker, planar_truth};
 use crate::scene::Scene;
 use crate::sensors::JointSensors;
@@ -386,19 +386,21 @@ impl<C: HandController> Simulation<C> {
                     self.score_estimate();
                 }
                 Ok(_) => {
-                    return self
-                        .fail_diverged(time, "controller returned a non-finite torque".into());
+                    return self.fail(
+                        FailureMode::Diverged,
+                        time,
+                        "controller returned a non-finite torque".into(),
+                    );
                 }
                 Err(ControllerError::Unreachable(detail)) => {
-                    self.failure = Some(Failure {
-                        mode: crate::failure::FailureMode::Unreachable,
-                        time_s: time,
-                        detail,
-                    });
-                    return;
+                    return self.fail(FailureMode::Unreachable, time, detail);
                 }
                 Err(ControllerError::Failed(e)) => {
-                    return self.fail_diverged(time, format!("controller error: {e}"));
+                    return self.fail(
+                        FailureMode::Diverged,
+                        time,
+                        format!("controller error: {e}"),
+                    );
                 }
             }
         }
@@ -418,9 +420,9 @@ impl<C: HandController> Simulation<C> {
         }
     }
 
-    fn fail_diverged(&mut self, time_s: f64, detail: String) {
+    fn fail(&mut self, mode: FailureMode, time_s: f64, detail: String) {
         self.failure = Some(Failure {
-            mode: crate::failure::FailureMode::Diverged,
+            mode,
             time_s,
             detail,
         });

@@ -16,8 +16,10 @@
 //!   its joint axes is a force it presses with, so the target is taken in
 //!   the plane through the fingertip, and its distal link at the set
 //!   point's distal hold (or where it points now, without one);
-//! - a target at the object-centre origin with no object estimate given
-//!   is not checked (the servo refuses that set point itself).
+//! - a set point whose origin does not resolve (no object estimate for
+//!   an object-centre origin, a fingertip origin on the finger itself) is
+//!   not checked: the servo refuses it itself
+//!   ([`ForceServo::resolve_origin`]).
 //!
 //! ```
 //! use nalgebra::Vector3;
@@ -45,16 +47,15 @@
 //! ```
 
 use core::f32::consts::PI;
-use nalgebra::Vector3;
 
-use nalgebra::Rotation3;
+use nalgebra::{Rotation3, Vector3};
 use twirl_core::finger::{
     ElbowBranch, FingerGeometry, FingerKinematics, GeometryError, HandGeometry,
     InverseKinematicsError, JointLimits,
 };
 
 use super::error::GaitError;
-use crate::force_servo::{FingerSetpoint, HandPose, Origin};
+use crate::force_servo::{FingerSetpoint, ForceServo, HandPose, ObjectEstimate};
 
 /// Which closed-form inverse kinematics the hand's fingers take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -94,14 +95,9 @@ impl Workspace {
         Ok(Self { reach, limits })
     }
 
-    /// Which inverse kinematics the fingers take.
-    pub fn reach(&self) -> Reach {
-        self.reach
-    }
-
     /// Checks every finger's set point against its workspace, at the hand's
-    /// pose of this tick (fingertip origins resolved there) and with the
-    /// object-centre estimate `object_centre` (world, m) when one is given.
+    /// pose of this tick (origins resolved as the servo resolves them, with
+    /// the object estimate `object` when one is given).
     ///
     /// # Errors
     /// [`GaitError::Unreachable`] for the first finger whose target no
@@ -112,22 +108,16 @@ impl Workspace {
         hand: &HandGeometry,
         pose: &HandPose,
         setpoints: &[FingerSetpoint; 3],
-        object_centre: Option<&Vector3<f32>>,
+        object: Option<&ObjectEstimate>,
     ) -> Result<(), GaitError> {
         for (finger, setpoint) in setpoints.iter().enumerate() {
             if setpoint.spherical.stiffness == Vector3::zeros() {
                 continue;
             }
-            let origin = match setpoint.origin {
-                Origin::World(p) => p,
-                Origin::Fingertip(i) => match pose.kinematics.get(i) {
-                    Some(k) => k.tip,
-                    None => continue,
-                },
-                Origin::ObjectCentre => match object_centre {
-                    Some(c) => *c,
-                    None => continue,
-                },
+            let Ok((origin, _)) =
+                ForceServo::resolve_origin(finger, &setpoint.origin, pose, object)
+            else {
+                continue;
             };
             let kinematics = &pose.kinematics[finger];
             let target = setpoint
@@ -215,7 +205,7 @@ mod tests {
     use twirl_core::finger::{PlanarHandLayout, StanfordJplPalmLayout};
     use twirl_core::spherical::SphericalSetpoint;
 
-    use crate::force_servo::{ForceServo, HandInput, ServoConfig};
+    use crate::force_servo::{HandInput, Origin, ServoConfig};
 
     /// A servo on `hand` and its pose at the joint angles `q`.
     fn posed(hand: HandGeometry, q: [[f32; 3]; 3]) -> (ForceServo, HandPose) {
