@@ -94,41 +94,48 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // The paper's slip in every regrasp: section 2's finger 1 (the pusher)
     // is the finger that slides, and F3theta chosen at the landing with eq
     // 13 (on the grasp the joint sensors show) makes eq 13 apply each time.
-    // Measured from the pusher's first contact, the turn is 70-97 % of eq
-    // 13's (with the fingertips' radius: F1r along the line between the
-    // centres, the bar turning about the fixed finger's centre), within the
-    // issue's max(1 degree, 30 %) in 10 of the 12 regrasps; the first,
-    // from the hand's starting pattern, 44 % of a 6.8-degree prediction.
-    // The pusher slides 0.72-0.83 times eq 13's slide for the turn it makes
+    // Measured from the pusher's first contact, the turn is within the
+    // issue's max(1 degree, 30 %) of eq 13's (with the fingertips' radius:
+    // F1r along the line between the centres, the bar turning about the
+    // fixed finger's centre) in every regrasp: 2.95-3.94 degrees against
+    // 3.71-4.08 (with rapier's contact recycling, which the default turns
+    // off, 10 of 12: crates/twirl-sim/README.md, "Contact recycling").
+    // The pusher slides 0.75-0.84 times eq 13's slide for the turn it makes
     // (scaled linearly from the predicted turn, exact to 2 % at these few
-    // degrees).
-    let mut within = 0;
+    // degrees); against eq 13's slide itself, 0.58-0.80, within max(0.5
+    // mm, 30 %) in 8 of 12.
+    let mut slides_within = 0;
     for r in &s.regrasps {
         assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
         let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
         let turn = r.slip_phase_rotation_deg;
-        assert!(turn > 2.0 && turn > 0.4 * beta && turn < beta, "{r:?}");
-        if (turn - beta).abs() <= f64::max(1.0, 0.3 * beta) {
-            within += 1;
-        }
-        let eq13 = f64::from(r.predicted_slide_m.unwrap()) * turn / beta;
+        assert!(turn > 2.5, "{r:?}");
+        assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
+        let predicted = f64::from(r.predicted_slide_m.unwrap());
         let slide = f64::from(r.slide_m[pusher_of(r.index)]);
+        let eq13 = predicted * turn / beta;
         assert!((slide - eq13).abs() < 0.3 * eq13, "{r:?}");
+        if (slide - predicted).abs() <= f64::max(5e-4, 0.3 * predicted) {
+            slides_within += 1;
+        }
         // The fixed and the disturbance fingers hardly slide (measured
-        // 0.01-0.03 mm; the paper's "always the finger with its force
+        // 0.01-0.02 mm; the paper's "always the finger with its force
         // directed to the fixed finger").
         let labels = r.labels.unwrap();
         for f in [labels.fixed, labels.disturbance] {
             assert!(r.slide_m[f] < 0.0001, "{r:?}");
         }
     }
-    assert!(within >= 10, "{within} of 12 within eq 13's tolerance");
-    // The second revolution leaves the bar's centre about 1 mm from where
-    // the first left it (measured 1.00 mm; the first, with the pattern
-    // settling, 5.6 mm; revolutions 3 to 5 of a 30-regrasp run 0.49, 0.86
-    // and 0.63 mm).
+    assert!(
+        slides_within >= 8,
+        "{slides_within} of 12 slides within eq 13's"
+    );
+    // The second revolution leaves the bar's centre 0.2 mm from where the
+    // first left it (measured 0.21 mm; the first, with the pattern
+    // settling, 4.6 mm; revolutions 3 to 5 of a 30-regrasp run 0.09, 0.22
+    // and 0.24 mm).
     let end_of = |k: usize| nalgebra::Vector3::from(s.regrasps[k].position_m);
-    assert!((end_of(11) - end_of(5)).norm() < 0.0012, "{:?}", s.regrasps);
+    assert!((end_of(11) - end_of(5)).norm() < 0.0005, "{:?}", s.regrasps);
 }
 
 #[test]
@@ -158,16 +165,20 @@ fn eq_13_is_predicted_from_the_commanded_load_at_the_landing() {
 #[test]
 fn three_d_the_paper_gait_twirls_with_the_bar_free() {
     // Free to move and yaw, the bar turns as in the plane: the pusher
-    // slides in every regrasp, eq 13 predicts each slip, and the roll and
-    // the slip make at least 98 % of each turn (measured 99.3-99.4 %).
+    // slides in every regrasp, eq 13 predicts each slip within max(1
+    // degree, 30 %) (measured 3.1-3.4 degrees against 2.8-4.1 over 12
+    // regrasps), and the roll and the slip make at least 98 % of each turn
+    // (measured 99.3-99.4 %).
     let config = paper_scene(Mode::ThreeD);
     let s = twirl(&config, 8.0, 4);
     assert_eq!(s.regrasps.len(), 4, "{:?}", s.failure);
     for r in &s.regrasps {
         assert_paper_regrasp(r, 8.0);
         assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
-        assert!(r.predicted_slip_rotation_deg.is_ok(), "{r:?}");
-        assert!(r.slip_phase_rotation_deg > 2.0, "{r:?}");
+        let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
+        let turn = r.slip_phase_rotation_deg;
+        assert!(turn > 2.5, "{r:?}");
+        assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
         let moved = r.roll_rotation_deg + r.slip_phase_rotation_deg;
         assert!(moved >= 0.98 * r.rotation_deg, "{r:?}");
     }

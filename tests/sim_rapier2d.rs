@@ -143,33 +143,52 @@ fn loading_friction(edit: impl Fn(&mut SimConfig)) -> Vec<(f32, f32)> {
 
 #[test]
 fn a_one_point_contact_slides_while_it_loads_where_the_line_contact_holds() {
-    // rapier 0.36 with its stabilization sweep: measured, the line
-    // contact (2-5 points) stops finger 2 with 0.13 N of friction at once;
-    // one point (rapier2d's disc, or rapier3d's fingertip without its
-    // line) lets it slide at 10-16 mm/s with under 0.01 N, against the
-    // 0.5 N that mu = 0.5 allows at 1 N. Without the stabilization sweep
-    // the point still slides from its second step; only with contact
-    // recycling off as well does it hold. If rapier changes this, the
-    // planar default is to be re-measured.
-    let line = loading_friction(|_| {});
+    // rapier 0.36 with its stabilization sweep and its contact recycling
+    // (rapier's defaults): measured, the line contact (2-5 points) stops
+    // finger 2 with 0.13 N of friction at once; one point (rapier2d's
+    // disc, or rapier3d's fingertip without its line) lets it slide at
+    // 10-16 mm/s with under 0.01 N, against the 0.5 N that mu = 0.5
+    // allows at 1 N. Without the stabilization sweep the point still
+    // slides from its second step; it holds only with contacts made afresh
+    // each step as well (twirl's default, `contact_recycling = false`,
+    // under which the line holds and, with the sweep, the point still
+    // slides). If rapier changes this, the planar default is to be
+    // re-measured.
+    let recycled = |c: &mut SimConfig| c.physics.contact_recycling = true;
+    let line = loading_friction(recycled);
     assert!(line[0].0 > 0.1 && line[0].1 < 2e-3, "{line:?}");
     let slides = |c: &[(f32, f32)]| c.iter().all(|&(t, v)| t < 0.01 && v > 5e-3);
-    let disc = loading_friction(|c| c.physics.planar_engine = PlanarEngine::Rapier2d);
+    let holds = |c: &[(f32, f32)]| c.iter().all(|&(_, v)| v < 2e-3);
+    let disc = loading_friction(|c| {
+        recycled(c);
+        c.physics.planar_engine = PlanarEngine::Rapier2d;
+    });
     assert!(slides(&disc), "{disc:?}");
-    let point_3d = loading_friction(|c| c.hand.fingertip_line_length_m = 0.0);
+    let point_3d = loading_friction(|c| {
+        recycled(c);
+        c.hand.fingertip_line_length_m = 0.0;
+    });
     assert!(slides(&point_3d), "{point_3d:?}");
     let unstabilized = |c: &mut SimConfig| {
         c.physics.planar_engine = PlanarEngine::Rapier2d;
         c.physics.stabilization_iterations = 0;
     };
-    let recycled = loading_friction(unstabilized);
-    assert!(recycled[2].1 > 5e-3, "{recycled:?}");
-    let fresh = loading_friction(|c| {
+    let recycled_unstabilized = loading_friction(|c| {
+        recycled(c);
         unstabilized(c);
-        c.physics.contact_recycling = false;
     });
     assert!(
-        fresh[0].0 > 0.1 && fresh.iter().all(|&(_, v)| v < 1e-3),
-        "{fresh:?}"
+        recycled_unstabilized[2].1 > 5e-3,
+        "{recycled_unstabilized:?}"
     );
+    let fresh = loading_friction(unstabilized);
+    assert!(fresh[0].0 > 0.1 && holds(&fresh), "{fresh:?}");
+    // The defaults (contacts afresh, the sweep on): the line holds, the
+    // disc and the lone point still slide.
+    let line = loading_friction(|_| {});
+    assert!(line[0].0 > 0.1 && holds(&line), "{line:?}");
+    let disc = loading_friction(|c| c.physics.planar_engine = PlanarEngine::Rapier2d);
+    assert!(slides(&disc), "{disc:?}");
+    let point_3d = loading_friction(|c| c.hand.fingertip_line_length_m = 0.0);
+    assert!(slides(&point_3d), "{point_3d:?}");
 }

@@ -131,14 +131,14 @@ fn placement_error_fails_by_collision_unequal_friction_does_not() {
             .run(seconds, regrasps)
     };
     // (what, finger, offset, the regrasps completed before the collision):
-    // measured 1, 5 and 4.
+    // measured 1, 5 and 6.
     let cases = [
         ("finger 1 placed 4 mm back", 1, -0.004, 1..=2),
         ("finger 1 placed 3 mm back", 1, -0.003, 4..=6),
-        ("the thumb placed 4 mm forward", 0, 0.004, 3..=5),
+        ("the thumb placed 4 mm forward", 0, 0.004, 5..=7),
     ];
     for (name, finger, offset, completed) in cases {
-        let s = run([0.5; 3], finger, offset, 7.0, 12);
+        let s = run([0.5; 3], finger, offset, 9.0, 12);
         let f = s
             .failure
             .as_ref()

@@ -326,7 +326,10 @@ impl Default for PhysicsConfig {
             // rapier's default: 0.02 length units.
             prediction_distance_m: 2e-4,
             ccd_substeps: 1,
-            contact_recycling: true,
+            // Recycled contacts stay where they were made on each body while
+            // a fingertip slides or rolls up to ~1 mm along its face, which
+            // moves the slip's stop (README, "Contact recycling").
+            contact_recycling: false,
             length_unit_m: 0.01,
         }
     }

@@ -420,7 +420,9 @@ mod tests {
     #[test]
     fn default_physics_keeps_rapiers_own_solver_and_contact_settings() {
         // The speed settings' defaults are rapier's, bit for bit, so that
-        // naming them changed no run.
+        // naming them changed no run; all but contact recycling, which is
+        // off: recycled contacts lag a sliding fingertip (the crate
+        // README's "Contact recycling").
         let ours: IntegrationParameters =
             super::super::integration_parameters!(rapier3d, SimConfig::default());
         let rapier = IntegrationParameters {
@@ -436,7 +438,7 @@ mod tests {
             rapier.num_internal_stabilization_iterations
         );
         assert_eq!(ours.max_ccd_substeps, rapier.max_ccd_substeps);
-        assert_eq!(ours.contact_recycling, rapier.contact_recycling);
+        assert!(rapier.contact_recycling && !ours.contact_recycling);
         assert_eq!(
             ours.prediction_distance().to_bits(),
             rapier.prediction_distance().to_bits()
