@@ -273,11 +273,10 @@ fn under_the_papers_fixed_finger_no_finger_slips_in_land() {
 /// The paper gait's first grasp at fingertip radius `r_f`, every contact
 /// moved `shift_m` along +x in the world (the bar displaced the other way
 /// along the fingers, away from the pattern's nominal place).
-fn displaced_paper_scene(r_f: f32, shift_m: f32) -> SimConfig {
+fn displaced_paper_scene(r_f: f32, shift_m: f32, settings: &twirl_sim::GaitSettings) -> SimConfig {
     let mut config = support::paper_scene(Mode::Planar);
     config.hand.fingertip_radius_m = r_f;
     let section = config.validate_fields().unwrap();
-    let settings = twirl_sim::GaitSettings::default();
     let mut contacts = twirl_sim::paper_contacts(&section, r_f, &settings.paper).unwrap();
     for c in contacts.iter_mut() {
         // The held faces run along -x (top) and +x (bottom).
@@ -285,6 +284,18 @@ fn displaced_paper_scene(r_f: f32, shift_m: f32) -> SimConfig {
     }
     config.hand.contacts = Some(contacts);
     config
+}
+
+/// The paper gait's design before its slips were lengthened: the pusher
+/// landing 12.3 mm behind the pivot, 1.5 mm left before the roller, 5
+/// degrees expected (twirl-servo's gait docs, "How far the slip turns the
+/// bar").
+fn earlier_design() -> twirl_sim::GaitSettings {
+    let mut gait = twirl_sim::GaitSettings::default();
+    gait.paper.landing_offset_m = 0.0123;
+    gait.paper.slip_clearance_m = 0.0015;
+    gait.paper.expected_slip_deg = 5.0;
+    gait
 }
 
 /// Each regrasp's largest difference between two runs' contact places
@@ -311,11 +322,13 @@ fn pattern_errors(a: &twirl_sim::Summary, b: &twirl_sim::Summary) -> Vec<f32> {
 /// next phase of regrasping, bringing the finger back to nominal
 /// position." Under the paper gait it does not: the bar displaced 2 mm
 /// along the faces at the start stays displaced and the error grows, at
-/// r_f = 1 mm (the claim's near-negligible radius: 2.1, 2.4, 2.1, 3.1,
-/// 1.9, 4.4, 5.3 mm after each regrasp, then the fingers meet, two
-/// regrasps before the undisplaced run's own finger collision) and at the
-/// gait's 5 mm (2.4, 2.1, 2.2, 4.5, 5.1, 7.7, 5.4 mm, then the bar is
-/// dropped; the undisplaced run completes its 12). The gait steers the contacts' places
+/// r_f = 1 mm (the claim's near-negligible radius: 2.0, 2.0, 2.2, 8.5 and
+/// 3.3 mm after each regrasp, then the fingers meet, where the
+/// undisplaced run completes its 9) and at the gait's 5 mm (2.7, 0.8,
+/// 2.9, 2.7, 3.5, 6.9 and 6.8 mm, then the bar is dropped; the
+/// undisplaced run completes its 8). At 1 mm the gait runs
+/// its earlier design (`earlier_design`): under the default's, made for
+/// 5 mm, the undisplaced run itself collides in its fifth regrasp. The gait steers the contacts' places
 /// along the faces only through the creep it plans from where it believes
 /// they are, and along the faces the joint sensors see nothing: it starts
 /// from the pattern's nominal place, so the displacement is never measured
@@ -323,9 +336,19 @@ fn pattern_errors(a: &twirl_sim::Summary, b: &twirl_sim::Summary) -> Vec<f32> {
 #[test]
 fn a_displacement_along_the_faces_is_not_taken_back_by_the_paper_gait() {
     for (r_f, cap) in [(0.001, 9), (0.005, 8)] {
+        let gait = if r_f < 0.002 {
+            earlier_design()
+        } else {
+            twirl_sim::GaitSettings::default()
+        };
         let run = |shift| {
-            support::paper_simulation(&displaced_paper_scene(r_f, shift), 0.05)
-                .run(cap as f64 * 2.0, cap)
+            support::paper_simulation_with(
+                &displaced_paper_scene(r_f, shift, &gait),
+                0.05,
+                &gait,
+                1e-3,
+            )
+            .run(cap as f64 * 2.0, cap)
         };
         let nominal = run(0.0);
         let displaced = run(0.002);

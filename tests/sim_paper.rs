@@ -94,46 +94,44 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // The paper's slip in every regrasp: section 2's finger 1 (the pusher)
     // is the finger that slides, and F3theta chosen at the landing with eq
     // 13 (on the grasp the joint sensors show) makes eq 13 apply each time.
-    // Measured from the pusher's first contact, the turn is within the
-    // issue's max(1 degree, 30 %) of eq 13's (with the fingertips' radius:
-    // F1r along the line between the centres, the bar turning about the
-    // fixed finger's centre) in every regrasp: 2.95-3.94 degrees against
-    // 3.71-4.08 (with rapier's contact recycling, which the default turns
-    // off, 10 of 12: crates/twirl-sim/README.md, "Contact recycling").
-    // The pusher slides 0.75-0.84 times eq 13's slide for the turn it makes
-    // (scaled linearly from the predicted turn, exact to 2 % at these few
-    // degrees); against eq 13's slide itself, 0.58-0.80, within max(0.5
-    // mm, 30 %) in 8 of 12.
-    let mut slides_within = 0;
+    // Measured from the pusher's first contact, the turn is at least the
+    // issue's 5 degrees (5.7-6.8) and within its max(1 degree, 30 %) of
+    // eq 13's (6.6-7.0, with the fingertips' radius: F1r along the line
+    // between the centres, the bar turning about the fixed finger's
+    // centre) in every regrasp (30 of 30 over 30 regrasps; with rapier's
+    // contact recycling, which the default turns off, 10 of 12 with the
+    // earlier, shorter slips: crates/twirl-sim/README.md, "Contact
+    // recycling"). The pusher slides 4.2-5.0 mm, 0.73-0.89 of eq 13's
+    // 5.5-5.8 mm and within max(0.5 mm, 30 %) of it in every regrasp;
+    // 0.87-0.91 of it for the turn it makes (scaled linearly from the
+    // predicted turn, exact to 2 % at these few degrees).
     for r in &s.regrasps {
         assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
         let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
         let turn = r.slip_phase_rotation_deg;
-        assert!(turn > 2.5, "{r:?}");
+        assert!(turn >= 5.0, "{r:?}");
         assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
         let predicted = f64::from(r.predicted_slide_m.unwrap());
         let slide = f64::from(r.slide_m[pusher_of(r.index)]);
+        assert!(
+            (slide - predicted).abs() <= f64::max(5e-4, 0.3 * predicted),
+            "{r:?}"
+        );
         let eq13 = predicted * turn / beta;
-        assert!((slide - eq13).abs() < 0.3 * eq13, "{r:?}");
-        if (slide - predicted).abs() <= f64::max(5e-4, 0.3 * predicted) {
-            slides_within += 1;
-        }
+        assert!((slide - eq13).abs() < 0.2 * eq13, "{r:?}");
         // The fixed and the disturbance fingers hardly slide (measured
-        // 0.01-0.02 mm; the paper's "always the finger with its force
+        // 0.01-0.03 mm; the paper's "always the finger with its force
         // directed to the fixed finger").
         let labels = r.labels.unwrap();
         for f in [labels.fixed, labels.disturbance] {
             assert!(r.slide_m[f] < 0.0001, "{r:?}");
         }
     }
-    assert!(
-        slides_within >= 8,
-        "{slides_within} of 12 slides within eq 13's"
-    );
-    // The second revolution leaves the bar's centre 0.2 mm from where the
-    // first left it (measured 0.21 mm; the first, with the pattern
-    // settling, 4.6 mm; revolutions 3 to 5 of a 30-regrasp run 0.09, 0.22
-    // and 0.24 mm).
+    // The second revolution leaves the bar's centre 0.35 mm from where the
+    // first left it (the first, from the starting grasp, 5.8 mm: the
+    // regrasps end at three places a half turn repeats, 4-6 mm round the
+    // start, and the start is none of them; revolutions 3 to 5 of a
+    // 30-regrasp run 0.07, 0.27 and 0.27 mm).
     let end_of = |k: usize| nalgebra::Vector3::from(s.regrasps[k].position_m);
     assert!((end_of(11) - end_of(5)).norm() < 0.0005, "{:?}", s.regrasps);
 }
@@ -165,10 +163,10 @@ fn eq_13_is_predicted_from_the_commanded_load_at_the_landing() {
 #[test]
 fn three_d_the_paper_gait_twirls_with_the_bar_free() {
     // Free to move and yaw, the bar turns as in the plane: the pusher
-    // slides in every regrasp, eq 13 predicts each slip within max(1
-    // degree, 30 %) (measured 3.1-3.4 degrees against 2.8-4.1 over 12
-    // regrasps), and the roll and the slip make at least 98 % of each turn
-    // (measured 99.3-99.4 %).
+    // slides in every regrasp, each slip turns the bar at least 5 degrees
+    // and within max(1 degree, 30 %) of eq 13 (measured 5.6-5.9 degrees
+    // against 5.7-6.8 over 12 regrasps), and the roll and the slip make at
+    // least 98 % of each turn (measured 99.3-99.4 %).
     let config = paper_scene(Mode::ThreeD);
     let s = twirl(&config, 8.0, 4);
     assert_eq!(s.regrasps.len(), 4, "{:?}", s.failure);
@@ -177,7 +175,7 @@ fn three_d_the_paper_gait_twirls_with_the_bar_free() {
         assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
         let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
         let turn = r.slip_phase_rotation_deg;
-        assert!(turn > 2.5, "{r:?}");
+        assert!(turn >= 5.0, "{r:?}");
         assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
         let moved = r.roll_rotation_deg + r.slip_phase_rotation_deg;
         assert!(moved >= 0.98 * r.rotation_deg, "{r:?}");
@@ -272,8 +270,9 @@ fn the_shake_is_the_dampings_not_the_servo_rates() {
     // Under the shake the fixed and disturbance fingers slide in the
     // slips (up to 0.6 mm at 2 N s/m), steady they barely do (0.03 mm).
     // Twice the servo rate on half the physics step does not cure it at
-    // 2 N s/m; at 5 N s/m half the servo rate keeps it cured.
-    let shaking_fast = other_fingers_slide(2.0, 0.5e-3, 0.5e-3, 3);
+    // 2 N s/m (two slips: the third regrasp ends in a collision); at 5 N
+    // s/m half the servo rate keeps it cured.
+    let shaking_fast = other_fingers_slide(2.0, 0.5e-3, 0.5e-3, 2);
     assert!(shaking_fast > 0.3e-3, "2 N s/m at 2 kHz: {shaking_fast} m");
     let steady_slow = other_fingers_slide(5.0, 2e-3, 1e-3, 3);
     assert!(steady_slow < 0.1e-3, "5 N s/m at 500 Hz: {steady_slow} m");

@@ -50,8 +50,8 @@ fn a_sensor_that_feels_nothing_leaves_the_twirl_bit_for_bit() {
         },
         ..GaitSettings::default()
     };
-    let a = run(&open, &GaitSettings::default(), 5.3);
-    let b = run(&numb, &gait, 5.3);
+    let a = run(&open, &GaitSettings::default(), 5.8);
+    let b = run(&numb, &gait, 5.8);
     assert_eq!(a.regrasps().len(), 3, "{:?}", a.failure());
     assert_eq!(b.tactile_report().unwrap().contacts, [None; 3]);
     assert_eq!(a.regrasps(), b.regrasps());
@@ -70,8 +70,8 @@ fn the_default_uses_keep_the_twirl_and_the_estimate() {
     let open = paper_scene(twirl_sim::Mode::Planar);
     let felt = with_tactile(&open, TactileConfig::default());
     let gait = GaitSettings::default();
-    let a = run(&open, &gait, 5.3);
-    let b = run(&felt, &gait, 5.3);
+    let a = run(&open, &gait, 5.8);
+    let b = run(&felt, &gait, 5.8);
     assert_eq!(a.regrasps(), b.regrasps());
     assert_eq!(a.regrasps().len(), 3, "{:?}", a.failure());
     let error = |sim: &Simulation<TwirlController>| sim.summary().pose_estimate_error.unwrap();
@@ -101,7 +101,7 @@ fn open_loop_landings_end_with_the_pusher_on_its_face() {
     let mut sim = Simulation::new(&config, controller, FailureLimits::default()).unwrap();
     let (mut landings, mut on, mut on_in_slip) = (0, 0, 0);
     let mut phase = Phase::Lift;
-    while sim.failure().is_none() && sim.scene().time_s() < 5.3 {
+    while sim.failure().is_none() && sim.scene().time_s() < 5.8 {
         sim.step();
         let paper = sim.controller().paper_gait().unwrap();
         let h = paper.roles().h;

@@ -75,6 +75,13 @@ pub struct PaperSettings {
     /// Where the pusher lands: this far behind the pivot's foot on the
     /// landing face, m.
     pub landing_offset_m: f32,
+    /// Where the pattern holds the bar: the pivot (finger 1) and the
+    /// roller (the thumb) start this far either side of their faces'
+    /// middles, the pivot behind, m. The gait keeps each regrasp's pivot
+    /// at the place the first started from (`PaperConfig::pivot_offset_m`),
+    /// so every slip happens there: nearer the middle leaves the pusher
+    /// more face to slide on before the roller.
+    pub pivot_start_m: f32,
     /// How far the landing finger's distal link leans from the landing
     /// face's normal, toward behind, degrees. The fingers start leaned by
     /// the same pattern (see [`paper_leans`]).
@@ -100,6 +107,7 @@ impl Default for PaperSettings {
             slip_clearance_m: c.slip_clearance_m,
             expected_slip_deg: c.expected_slip_rad.to_degrees(),
             landing_offset_m: c.landing_offset_m,
+            pivot_start_m: -c.pivot_offset_m,
             landing_tilt_deg: c.landing_tilt_rad.to_degrees(),
             roll_time_s: c.roll_time_s,
             nominal_mu: c.nominal_mu,
@@ -168,9 +176,6 @@ pub fn paper_leans(settings: &PaperSettings) -> [f32; 3] {
     [t, t, -t]
 }
 
-/// How far behind its expected stop the pusher lands, m: its slide.
-const PUSHER_SLIDE_M: f32 = 0.005;
-
 /// The first contacts of the paper gait's pattern (for `hand.contacts`
 /// when none are given), on the faces facing -y (fingers 1 and 2) and +y
 /// (the thumb) of `section`: the pivot (finger 1) and the roller (the
@@ -212,7 +217,7 @@ pub fn paper_contacts(
             z_m: 0.0,
         }
     };
-    let half_stop = 0.5 * (settings.landing_offset_m - PUSHER_SLIDE_M).max(0.0);
+    let half_stop = settings.pivot_start_m;
     let pivot_x = -half_stop;
     let contacts = [
         at(bottom, half_stop),

@@ -178,6 +178,7 @@ impl RunConfig {
                 p.disturbance_tangential_max_n,
             ),
             ("gait.paper.slip_clearance_m", p.slip_clearance_m),
+            ("gait.paper.pivot_start_m", p.pivot_start_m),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(format!("{field} = {value}: must be finite and >= 0"));
@@ -486,6 +487,11 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "gait.paper.landing_offset_m",
         "Where the pusher lands: this far behind the pivot's foot on the landing face, m.",
+    ),
+    (
+        "gait.paper.pivot_start_m",
+        "Where the pivot and the roller start, either side of their faces' middles, m; every \
+         slip happens there.",
     ),
     (
         "gait.paper.landing_tilt_deg",

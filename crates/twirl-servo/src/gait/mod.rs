@@ -79,19 +79,29 @@
 //!   from one regrasp to the next.
 //!
 //! - How far the slip turns the bar. The room on the landing face between
-//!   where H lands and Q caps H's slide (eq 13: about 0.85 mm a degree at
-//!   r_f 5 mm on the 40 mm hexagon's 23 mm faces), and with it the slip:
-//!   the design plans 5 degrees, and the simulated bar turns 2-3 from
-//!   the pusher's first contact, short of eq 13's prediction (README,
-//!   "What moves the bar"). More F3theta turns farther but brings H onto Q, which lifts
-//!   beside it next: measured without the room's limit (8 seeds, 0.2 mm
-//!   placement noise), every run ended in a finger collision within 2-6
-//!   regrasps.
+//!   where H lands and Q caps H's slide (eq 13: about 0.8 mm a degree at
+//!   r_f 5 mm on the 40 mm hexagon's 23 mm faces), and with it the slip.
+//!   The design plans 6 degrees (`expected_slip_rad`): H lands 14 mm
+//!   behind P's foot (`landing_offset_m`), the slip's predicted end leaves
+//!   0.5 mm before Q (`slip_clearance_m`), and the pattern holds P 3.65 mm
+//!   behind the faces' middle (`pivot_offset_m`, where the hand starts).
+//!   The simulated bar turns 5.7-6.8 degrees from the pusher's first
+//!   contact (5.6-5.9 with the bar free in 3D), within max(1 degree, 30 %)
+//!   of eq 13's prediction in every regrasp (README, "What moves the
+//!   bar"). The earlier design, 12.3 mm and 1.5 mm for 5 degrees, turned
+//!   3.0-3.9. The price is friction above the nominal mu: at 0.55 and 0.6
+//!   the pusher stops slipping after a few regrasps and, landing farther
+//!   back, walks the pattern off the faces in 15-22 regrasps, where the
+//!   earlier design lasted 30 (and failed at 0.3, which this one does
+//!   not). Where the hand starts matters because the pattern keeps P's
+//!   place: starting P and Q 4.5 mm from the middle (the place the earlier
+//!   rule, half of the landing offset less 5 mm, gave for 14 mm) every
+//!   third slip stops at 4.8 degrees.
 //!
 //! What moves the bar, measured in twirl-sim (planar, 40 mm hexagon, r_f
-//! 5 mm, mu 0.5; README, "What moves the bar"): about 93 % of each
-//! regrasp's turn comes from the roll, 2-3 degrees from the slip (the
-//! pusher sliding, in every regrasp), up to 2 degrees from the landing and
+//! 5 mm, mu 0.5; README, "What moves the bar"): about 89 % of each
+//! regrasp's turn comes from the roll, 5.7-6.8 degrees from the slip (the
+//! pusher sliding, in every regrasp), under a degree from the landing and
 //! the turn before the pusher touches.
 //!
 //! # The sweep gait ([`Gait`], the comparison)

@@ -71,7 +71,8 @@ pub struct PaperConfig {
     pub landing_offset_m: f32,
     /// Where the pivot's contact sits on its face at a regrasp's start,
     /// from the face's middle in the sliding sense, m: the design's
-    /// pattern. Used only to place the centre estimate for H's travel.
+    /// pattern. It places the centre estimate at the first regrasp, and
+    /// each regrasp creeps P's contact back toward it (`pivot_follow_band`).
     pub pivot_offset_m: f32,
     /// The pivot's fingertip turn as a fraction of the bar's (1: it turns
     /// with the bar, so its contact does not roll along the face).
@@ -195,16 +196,16 @@ impl Default for PaperConfig {
             fingertip_radius_m: 0.005,
             nominal_mu: 0.5,
             regrasp_angle_rad: FRAC_PI_3,
-            expected_slip_rad: 5.0_f32.to_radians(),
+            expected_slip_rad: 6.0_f32.to_radians(),
             pinch_force_n: 1.0,
             push_force_n: 1.1,
             disturbance_radial_n: 2.5,
             disturbance_tangential_n: 0.3,
             disturbance_from_statics: true,
             disturbance_tangential_max_n: 0.6,
-            slip_clearance_m: 0.0015,
-            landing_offset_m: 0.0123,
-            pivot_offset_m: -0.0037,
+            slip_clearance_m: 0.0005,
+            landing_offset_m: 0.014,
+            pivot_offset_m: -0.00365,
             pivot_follow: 1.0,
             pivot_follow_band: 0.4,
             recentre: 1.0,
