@@ -387,3 +387,25 @@ fn with_tendons_the_log_has_the_tensions() {
     assert!(text.contains("on 10 channels"), "{text}");
     assert!(text.contains("/tendons         twirl.Tendons"), "{text}");
 }
+
+/// `examples/short-slips.toml`, the paper gait's earlier design that the
+/// README's robustness section compares with the default, loads and gives
+/// the shorter slip it says: the first regrasp's (measured 3.8 degrees)
+/// against the default's (6.6).
+#[test]
+fn the_short_slips_example_slips_less_than_the_default() {
+    let dir = scratch("sim-cli", "short-slips");
+    let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/short-slips.toml");
+    let first_slip = |extra: &[&str]| {
+        let out = path_in(&dir, "run.mcap");
+        let mut args = vec!["--regrasps", "1", "--out", &out, "--force"];
+        args.extend_from_slice(extra);
+        let s = sim_json(&args);
+        assert_eq!(s["regrasps_completed"], 1, "{s}");
+        s["measured_slip_deg"][0].as_f64().unwrap()
+    };
+    let short = first_slip(&["--config", config.to_str().unwrap()]);
+    let default = first_slip(&[]);
+    assert!(short > 2.0 && short < 4.0, "{short}");
+    assert!(default > 5.0, "{default}");
+}
