@@ -57,11 +57,17 @@ fn the_estimate_follows_the_bar_where_the_fingertips_see_it() {
             three_down_worst_deg < 0.5,
             "{mode:?}: {three_down_worst_deg}"
         );
-        // Across the faces: measured each tick from the face separation.
-        assert!(e.across_m.worst < 1.5e-3, "{mode:?}: {e:?}");
+        // Across the faces: measured each tick from the face separation
+        // (measured 0.01 mm at worst).
+        assert!(e.across_m.worst < 0.1e-3, "{mode:?}: {e:?}");
         // The angle over the whole run, the two-finger roll included (where
-        // it is reckoned from the rolling contacts).
-        assert!(e.angle_rad.rms.to_degrees() < 6.0, "{mode:?}: {e:?}");
+        // it is reckoned from the rolling contacts): measured 0.04 degree
+        // RMS, 0.07 at worst. The roll reckons it from both contacts'
+        // places, so each regrasp anchors the last slip's pusher afresh
+        // from the fixed finger (twirl-sim's `PoseTracking`): carried by
+        // the rolling model through its slide, its place was off by the
+        // slide, and the roll's angle by 7-13 degrees (9.3 RMS).
+        assert!(e.angle_rad.worst.to_degrees() < 0.5, "{mode:?}: {e:?}");
         // Along the faces nothing observes the centre: it is reckoned, and
         // its error is reported, not hidden in the others.
         assert!(

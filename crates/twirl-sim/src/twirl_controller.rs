@@ -160,13 +160,22 @@ impl PoseTracking {
             return;
         }
         let phase = gait.phase();
-        let Roles { h, q, .. } = gait.roles();
+        let Roles { h, p, q } = gait.roles();
         let mut event = Ok(());
         if phase != self.phase {
             event = match phase {
+                // A regrasp begins: H lifts, and the last slip's pusher (now
+                // P) slid, which the rolling model does not follow, so its
+                // place is anchored afresh from the fixed finger, which
+                // stuck (the angle is held meanwhile: the slip's pair gave
+                // it).
                 Phase::Lift => {
                     self.pending = self.pending.filter(|&(f, _)| f != h);
-                    self.estimator.release(h)
+                    let face_p = self.estimator.faces().get(p).copied().flatten();
+                    self.estimator.release(h).and_then(|()| match face_p {
+                        Some(face) if self.phase == Phase::Slip => self.estimator.land(p, face),
+                        _ => Ok(()),
+                    })
                 }
                 // The pusher lands on the roller's face.
                 Phase::Slip => {
