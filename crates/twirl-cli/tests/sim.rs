@@ -409,3 +409,18 @@ fn the_short_slips_example_slips_less_than_the_default() {
     assert!(short > 2.0 && short < 4.0, "{short}");
     assert!(default > 5.0, "{default}");
 }
+
+/// A start pattern off the faces is refused before the run, naming the
+/// `[gait]` field (not as a `[sim]` one) and its value; nothing is written.
+#[test]
+fn a_pivot_start_off_the_faces_is_refused_by_its_name() {
+    let dir = scratch("sim-cli", "pivot-start");
+    let config = dir.join("start.toml");
+    std::fs::write(&config, "[gait.paper]\npivot_start_m = 0.02\n").unwrap();
+    let out = path_in(&dir, "run.mcap");
+    refused(
+        &["sim", "--config", config.to_str().unwrap(), "--out", &out],
+        &["gait.paper.pivot_start_m = 0.02", "off them"],
+    );
+    assert!(!dir.join("run.mcap").exists());
+}

@@ -224,21 +224,37 @@ pub fn paper_contacts(
         at(top, pivot_x),
         at(top, pivot_x + 2.0 * fingertip_radius_m + 0.001),
     ];
-    for c in &contacts {
+    for (i, c) in contacts.iter().enumerate() {
         let half = 0.5 * section.face(c.face).length;
-        if c.along_m.abs() > half {
-            return Err(ConfigError::new(
+        if c.along_m.abs() <= half {
+            continue;
+        }
+        // The pivot and the roller sit pivot_start_m from the middle;
+        // finger 2 a fingertip diameter and 1 mm beyond the pivot.
+        return Err(if i < 2 {
+            ConfigError::new(
+                "gait.paper.pivot_start_m",
+                settings.pivot_start_m,
+                format!(
+                    "the paper gait's first grasp puts the pivot and the roller {:.1} mm from \
+                     the middles of faces {:.1} mm long, off them: use a smaller value",
+                    settings.pivot_start_m * 1e3,
+                    2.0 * half * 1e3
+                ),
+            )
+        } else {
+            ConfigError::new(
                 "hand.fingertip_radius_m",
                 fingertip_radius_m,
                 format!(
                     "the paper gait's first grasp puts two fingertips {:.1} mm apart on a face \
-                     {:.1} mm long, and one lands off it: use a smaller fingertip, a larger bar \
-                     or gait.kind = \"sweep\"",
+                     {:.1} mm long, and one lands off it: use a smaller fingertip, a larger bar, \
+                     a smaller gait.paper.pivot_start_m or gait.kind = \"sweep\"",
                     (2.0 * fingertip_radius_m + 0.001) * 1e3,
                     2.0 * half * 1e3
                 ),
-            ));
-        }
+            )
+        });
     }
     Ok(contacts)
 }

@@ -145,7 +145,15 @@ impl Run {
     /// Builds the scene and the controller of `config`, checking it first.
     pub fn new(config: &RunConfig) -> Result<Self, RunError> {
         config.validate().map_err(RunError::Config)?;
-        let sim_error = |e: twirl_sim::ConfigError| RunError::Config(format!("sim.{e}"));
+        // twirl-sim names its own fields from `[sim]`; the paper gait's
+        // start pattern names `[gait]` fields whole.
+        let sim_error = |e: twirl_sim::ConfigError| {
+            RunError::Config(if e.field.starts_with("gait.") {
+                e.to_string()
+            } else {
+                format!("sim.{e}")
+            })
+        };
         let sim_config = scene_config(config).map_err(sim_error)?;
         let scene = Scene::new(&sim_config).map_err(sim_error)?;
         let controller = TwirlController::for_gait(
