@@ -286,10 +286,10 @@ fn displaced_paper_scene(r_f: f32, shift_m: f32, settings: &twirl_sim::GaitSetti
     config
 }
 
-/// The paper gait's design before its slips were lengthened: the pusher
-/// landing 12.3 mm behind the pivot, 1.5 mm left before the roller, 5
-/// degrees expected (twirl-servo's gait docs, "How far the slip turns the
-/// bar").
+/// The paper gait's design before its slips were lengthened, as
+/// `examples/short-slips.toml` gives it: the pusher landing 12.3 mm behind
+/// the pivot, 1.5 mm left before the roller, 5 degrees expected
+/// (twirl-servo's gait docs, "How far the slip turns the bar").
 fn earlier_design() -> twirl_sim::GaitSettings {
     let mut gait = twirl_sim::GaitSettings::default();
     gait.paper.landing_offset_m = 0.0123;

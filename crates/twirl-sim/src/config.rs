@@ -326,9 +326,9 @@ impl Default for PhysicsConfig {
             // rapier's default: 0.02 length units.
             prediction_distance_m: 2e-4,
             ccd_substeps: 1,
-            // Recycled contacts stay where they were made on each body while
-            // a fingertip slides or rolls up to ~1 mm along its face, which
-            // moves the slip's stop (README, "Contact recycling").
+            // With rapier's recycling on, the paper gait's slips stop short
+            // of eq 13 (measured; the cause is not established: README,
+            // "Contact recycling, off").
             contact_recycling: false,
             length_unit_m: 0.01,
         }

@@ -217,10 +217,9 @@ pub fn paper_contacts(
             z_m: 0.0,
         }
     };
-    let half_stop = settings.pivot_start_m;
-    let pivot_x = -half_stop;
+    let pivot_x = -settings.pivot_start_m;
     let contacts = [
-        at(bottom, half_stop),
+        at(bottom, settings.pivot_start_m),
         at(top, pivot_x),
         at(top, pivot_x + 2.0 * fingertip_radius_m + 0.001),
     ];

@@ -133,8 +133,8 @@ pub struct PaperConfig {
     /// 2 the two-finger hold of the roll wobbles, the bar turning back and
     /// forth at about 22 Hz with a swing growing through the roll to 4
     /// rad/s, and that shake, not the statics, decided where the slips
-    /// stopped; from 3 up it is gone, and at 5 the slips agree best with
-    /// eq 13 (the README's "What moves the bar" gives the sweep;
+    /// stopped; from 3 up it is gone, and at 5 the slips are longest (the
+    /// README's "What moves the bar" gives the sweep;
     /// `tests/sim_paper.rs` the shake).
     pub damping_ns_per_m: f32,
     /// How long a finger's command takes to move from one operation to

@@ -421,8 +421,8 @@ mod tests {
     fn default_physics_keeps_rapiers_own_solver_and_contact_settings() {
         // The speed settings' defaults are rapier's, bit for bit, so that
         // naming them changed no run; all but contact recycling, which is
-        // off: recycled contacts lag a sliding fingertip (the crate
-        // README's "Contact recycling").
+        // off: with it on, the paper gait's slips stop short of eq 13 (the
+        // crate README's "Contact recycling, off").
         let ours: IntegrationParameters =
             super::super::integration_parameters!(rapier3d, SimConfig::default());
         let rapier = IntegrationParameters {
