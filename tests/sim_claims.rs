@@ -286,15 +286,20 @@ fn displaced_paper_scene(r_f: f32, shift_m: f32, settings: &twirl_sim::GaitSetti
     config
 }
 
-/// The paper gait's design before its slips were lengthened, as
-/// `examples/short-slips.toml` gives it: the pusher landing 12.3 mm behind
-/// the pivot, 1.5 mm left before the roller, 5 degrees expected
-/// (twirl-servo's gait docs, "How far the slip turns the bar").
+/// The paper gait's earlier design, as `examples/short-slips.toml` gives
+/// it: the pusher landing 12.3 mm behind the pivot, 1.5 mm left before the
+/// roller, 5 degrees expected (twirl-servo's gait docs, "How far the slip
+/// turns the bar"), and the pivot held only by its direction from the
+/// roller, the rolls aimed at the start ("Where each regrasp leaves the
+/// bar").
 fn earlier_design() -> twirl_sim::GaitSettings {
     let mut gait = twirl_sim::GaitSettings::default();
     gait.paper.landing_offset_m = 0.0123;
     gait.paper.slip_clearance_m = 0.0015;
     gait.paper.expected_slip_deg = 5.0;
+    gait.paper.pivot_world_hold = false;
+    gait.paper.centre_gain_per_s = 0.0;
+    gait.paper.home_learning = 0.0;
     gait
 }
 
@@ -320,55 +325,66 @@ fn pattern_errors(a: &twirl_sim::Summary, b: &twirl_sim::Summary) -> Vec<f32> {
 /// Section 2: "For negligible radius fingers, a displacement along the
 /// finger away from nominal position will cause a larger rotation in the
 /// next phase of regrasping, bringing the finger back to nominal
-/// position." Under the paper gait it does not: the bar displaced 2 mm
-/// along the faces at the start stays displaced and the error grows, at
-/// r_f = 1 mm (the claim's near-negligible radius: 2.0, 2.0, 2.2, 8.5 and
-/// 3.3 mm after each regrasp, then the fingers meet, where the
-/// undisplaced run completes its 9) and at the gait's 5 mm (2.7, 0.8,
-/// 2.9, 2.7, 3.5, 6.9 and 6.8 mm, then the bar is dropped; the
-/// undisplaced run completes its 8). At 1 mm the gait runs
-/// its earlier design (`earlier_design`): under the default's, made for
-/// 5 mm, the undisplaced run itself collides in its fifth regrasp. The gait steers the contacts' places
-/// along the faces only through the creep it plans from where it believes
-/// they are, and along the faces the joint sensors see nothing: it starts
-/// from the pattern's nominal place, so the displacement is never measured
-/// and never taken back.
+/// position." Under the paper gait it does not. At r_f = 1 mm (the
+/// claim's near-negligible radius) the bar displaced 2 mm along the faces
+/// at the start stays displaced and the error grows (2.0, 2.0, 2.2, 8.5
+/// and 3.3 mm after each regrasp, then the fingers meet, where the
+/// undisplaced run completes its 9); the gait runs its earlier design
+/// there (`earlier_design`: under the default's, made for 5 mm, the
+/// undisplaced run itself collides in its fifth regrasp). At the gait's
+/// 5 mm the displaced run settles into another pattern, 4.7-6.9 mm off
+/// the undisplaced one's, its contacts at the faces' ends, and every
+/// other slip stops under a degree (0.5-0.7, the rest 4.6-5.5), where the
+/// undisplaced run slips 5.9-6.9 degrees in all 12. The gait steers the
+/// contacts' places along the faces only through the creep it plans from
+/// where it believes they are, and along the faces the joint sensors see
+/// nothing: it starts from the pattern's nominal place, so the
+/// displacement is never measured and never taken back.
 #[test]
 fn a_displacement_along_the_faces_is_not_taken_back_by_the_paper_gait() {
-    for (r_f, cap) in [(0.001, 9), (0.005, 8)] {
-        let gait = if r_f < 0.002 {
-            earlier_design()
-        } else {
-            twirl_sim::GaitSettings::default()
-        };
-        let run = |shift| {
-            support::paper_simulation_with(
-                &displaced_paper_scene(r_f, shift, &gait),
-                0.05,
-                &gait,
-                1e-3,
-            )
+    let run = |r_f: f32, shift: f32, gait: &twirl_sim::GaitSettings, cap: usize| {
+        support::paper_simulation_with(&displaced_paper_scene(r_f, shift, gait), 0.05, gait, 1e-3)
             .run(cap as f64 * 2.0, cap)
-        };
-        let nominal = run(0.0);
-        let displaced = run(0.002);
-        assert!(
-            nominal.regrasps.len() >= 6,
-            "r_f {r_f}: {:?}",
-            nominal.failure
-        );
-        let errors = pattern_errors(&nominal, &displaced);
-        assert!(errors.len() >= 2, "r_f {r_f}: {errors:?}");
-        // Displaced by about the 2 mm it started with at the first regrasp's end ...
-        assert!((errors[0] - 0.002).abs() < 0.0007, "r_f {r_f}: {errors:?}");
-        // ... and more since: not taken back.
-        let later = errors[1..].iter().copied().fold(0.0, f32::max);
-        assert!(later > 1.4 * errors[0], "r_f {r_f}: {errors:?}");
-        assert!(
-            displaced.regrasps.len() < nominal.regrasps.len(),
-            "r_f {r_f}: {} vs {}",
-            displaced.regrasps.len(),
-            nominal.regrasps.len()
-        );
-    }
+    };
+    let gait = earlier_design();
+    let nominal = run(0.001, 0.0, &gait, 9);
+    let displaced = run(0.001, 0.002, &gait, 9);
+    assert!(nominal.regrasps.len() >= 6, "{:?}", nominal.failure);
+    let errors = pattern_errors(&nominal, &displaced);
+    assert!(errors.len() >= 2, "{errors:?}");
+    // Displaced by about the 2 mm it started with at the first regrasp's end ...
+    assert!((errors[0] - 0.002).abs() < 0.0007, "{errors:?}");
+    // ... and more since: not taken back.
+    let later = errors[1..].iter().copied().fold(0.0, f32::max);
+    assert!(later > 1.4 * errors[0], "{errors:?}");
+    assert!(
+        displaced.regrasps.len() < nominal.regrasps.len(),
+        "{} vs {}",
+        displaced.regrasps.len(),
+        nominal.regrasps.len()
+    );
+
+    let gait = twirl_sim::GaitSettings::default();
+    let nominal = run(0.005, 0.0, &gait, 12);
+    let displaced = run(0.005, 0.002, &gait, 12);
+    assert_eq!(nominal.regrasps.len(), 12, "{:?}", nominal.failure);
+    assert!(
+        nominal
+            .regrasps
+            .iter()
+            .all(|r| r.slip_phase_rotation_deg > 5.0)
+    );
+    let errors = pattern_errors(&nominal, &displaced);
+    assert!(errors.len() >= 6, "{errors:?}");
+    assert!(errors.iter().all(|e| *e > 0.002), "{errors:?}");
+    let stalled = displaced
+        .regrasps
+        .iter()
+        .filter(|r| r.slip_phase_rotation_deg < 2.0)
+        .count();
+    assert!(
+        2 * stalled >= displaced.regrasps.len(),
+        "{:?}",
+        displaced.regrasps
+    );
 }

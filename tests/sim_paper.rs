@@ -81,8 +81,9 @@ fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
 fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // The command line's run: 12 regrasps, fingers never pressing on each
     // other, each regrasp 60 +- 10 degrees with at least 98 % of it from
-    // the roll and the slip (measured 99.3-99.4 %).
+    // the roll and the slip (measured 99.4-100.1 %).
     let config = paper_scene(Mode::Planar);
+    let start = Scene::new(&config).unwrap().bar_pose().position;
     let s = twirl_within(&config, 24.0, 12, 0.05);
     assert_eq!(s.regrasps.len(), 12, "{:?}", s.failure);
     assert!(s.failure.is_none(), "{:?}", s.failure);
@@ -95,16 +96,16 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // is the finger that slides, and F3theta chosen at the landing with eq
     // 13 (on the grasp the joint sensors show) makes eq 13 apply each time.
     // Measured from the pusher's first contact, the turn is at least the
-    // issue's 5 degrees (5.7-6.8) and within its max(1 degree, 30 %) of
-    // eq 13's (6.6-7.0, with the fingertips' radius: F1r along the line
+    // issue's 5 degrees (5.9-6.9) and within its max(1 degree, 30 %) of
+    // eq 13's (6.0-6.4, with the fingertips' radius: F1r along the line
     // between the centres, the bar turning about the fixed finger's
     // centre) in every regrasp (30 of 30 over 30 regrasps; with rapier's
     // contact recycling, which the default turns off, 10 of 12 with the
-    // earlier, shorter slips: crates/twirl-sim/README.md, "Contact
-    // recycling"). The pusher slides 4.2-5.0 mm, 0.73-0.89 of eq 13's
-    // 5.5-5.8 mm and within max(0.5 mm, 30 %) of it in every regrasp;
-    // 0.87-0.91 of it for the turn it makes (scaled linearly from the
-    // predicted turn, exact to 2 % at these few degrees).
+    // earlier design: crates/twirl-sim/README.md, "Contact recycling").
+    // The pusher slides 4.3-5.2 mm, 0.83-1.02 of eq 13's 5.0-5.3 mm and
+    // within max(0.5 mm, 30 %) of it in every regrasp; 0.88-0.91 of it
+    // for the turn it makes (scaled linearly from the predicted turn,
+    // exact to 2 % at these few degrees).
     for r in &s.regrasps {
         assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
         let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
@@ -120,20 +121,54 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
         let eq13 = predicted * turn / beta;
         assert!((slide - eq13).abs() < 0.2 * eq13, "{r:?}");
         // The fixed and the disturbance fingers hardly slide (measured
-        // 0.01-0.03 mm; the paper's "always the finger with its force
+        // 0.015 mm at most; the paper's "always the finger with its force
         // directed to the fixed finger").
         let labels = r.labels.unwrap();
         for f in [labels.fixed, labels.disturbance] {
             assert!(r.slide_m[f] < 0.0001, "{r:?}");
         }
     }
-    // The second revolution leaves the bar's centre 0.35 mm from where the
-    // first left it (the first, from the starting grasp, 5.8 mm: the
-    // regrasps end at three places a half turn repeats, 4-6 mm round the
-    // start, and the start is none of them; revolutions 3 to 5 of a
-    // 30-regrasp run 0.07, 0.27 and 0.27 mm).
+    // Each revolution, the first from the starting grasp included, leaves
+    // the bar's centre under 1 mm from where the last left it (measured
+    // 0.36 and 0.01 mm; over 30 regrasps 0.36, 0.01, 0.02, 0.21 and 0.03):
+    // each roll aims the centre estimate ahead of the landing and slip's
+    // displacement, learnt in each regrasp's own frame, and the pivot,
+    // held in the world, puts it there (twirl-servo's gait docs, "Where
+    // each regrasp leaves the bar"). Every regrasp ends within 1 mm of the
+    // start too (the slip's own swing, about 3 mm, taken back by the next
+    // roll's aim); the first, aimed at the start, ends 3 mm off.
     let end_of = |k: usize| nalgebra::Vector3::from(s.regrasps[k].position_m);
-    assert!((end_of(11) - end_of(5)).norm() < 0.0005, "{:?}", s.regrasps);
+    assert!((end_of(5) - start).norm() < 0.001, "{:?}", s.regrasps);
+    assert!((end_of(11) - end_of(5)).norm() < 0.001, "{:?}", s.regrasps);
+    for k in 1..12 {
+        assert!((end_of(k) - start).norm() < 0.001, "{k}: {:?}", s.regrasps);
+    }
+    assert!(s.max_excursion_m < 0.004, "{}", s.max_excursion_m);
+}
+
+/// Without the aim (the rolls aimed at the start, the pivot held only by
+/// its direction from the roller: the gait's earlier design of the hold)
+/// the landing and the slip move the bar the same way in every regrasp's
+/// frame, so the regrasps end at three places 4-6 mm round the start, a
+/// half turn repeating them, and the first revolution ends 5.8 mm off
+/// (measured; the second 0.35 mm). The pivot's world hold alone leaves
+/// 1.7 mm; the learnt aim takes the rest.
+#[test]
+fn without_the_aim_the_first_revolution_ends_millimetres_off() {
+    let config = paper_scene(Mode::Planar);
+    let start = Scene::new(&config).unwrap().bar_pose().position;
+    let mut gait = GaitSettings::default();
+    gait.paper.centre_gain_per_s = 0.0;
+    gait.paper.home_learning = 0.0;
+    let run = |gait: &GaitSettings| paper_simulation_with(&config, 0.05, gait, 1e-3).run(12.0, 6);
+    let held = run(&gait);
+    gait.paper.pivot_world_hold = false;
+    let earlier = run(&gait);
+    for (s, least) in [(&held, 0.0012), (&earlier, 0.004)] {
+        assert_eq!(s.regrasps.len(), 6, "{:?}", s.failure);
+        let end = nalgebra::Vector3::from(s.regrasps[5].position_m);
+        assert!((end - start).norm() > least, "{:?}", s.regrasps);
+    }
 }
 
 #[test]
@@ -164,9 +199,9 @@ fn eq_13_is_predicted_from_the_commanded_load_at_the_landing() {
 fn three_d_the_paper_gait_twirls_with_the_bar_free() {
     // Free to move and yaw, the bar turns as in the plane: the pusher
     // slides in every regrasp, each slip turns the bar at least 5 degrees
-    // and within max(1 degree, 30 %) of eq 13 (measured 5.6-5.9 degrees
-    // against 5.7-6.8 over 12 regrasps), and the roll and the slip make at
-    // least 98 % of each turn (measured 99.3-99.4 %).
+    // and within max(1 degree, 30 %) of eq 13 (measured 5.8-6.4 degrees
+    // against 6.0-6.2 over 12 regrasps), and the roll and the slip make at
+    // least 98 % of each turn (measured 99.4-100.1 %).
     let config = paper_scene(Mode::ThreeD);
     let s = twirl(&config, 8.0, 4);
     assert_eq!(s.regrasps.len(), 4, "{:?}", s.failure);
@@ -187,9 +222,20 @@ fn three_d_the_paper_gait_twirls_with_the_bar_free() {
 /// angular velocity about its axis less its 50 ms running mean, RMS over
 /// every step of the roll phases, rad/s.
 fn roll_wobble(config: &SimConfig, damping_ns_per_m: f32, regrasps: usize) -> f64 {
+    roll_wobble_at(config, damping_ns_per_m, 1e-3, regrasps)
+}
+
+/// [`roll_wobble`] with the servo ticking every `period_s` (on the
+/// physics step of `config`).
+fn roll_wobble_at(
+    config: &SimConfig,
+    damping_ns_per_m: f32,
+    period_s: f32,
+    regrasps: usize,
+) -> f64 {
     let mut gait = GaitSettings::default();
     gait.paper.damping_ns_per_m = damping_ns_per_m;
-    let mut sim = paper_simulation_with(config, 0.0, &gait, 1e-3);
+    let mut sim = paper_simulation_with(config, 0.0, &gait, period_s);
     let dt = config.physics.dt_s;
     let (mut mean, mut sum, mut n) = (0.0f64, 0.0f64, 0u32);
     while sim.failure().is_none() && sim.regrasps().len() < regrasps && sim.scene().time_s() < 10.0
@@ -267,13 +313,19 @@ fn other_fingers_slide(damping_ns_per_m: f32, period_s: f32, dt_s: f32, regrasps
 
 #[test]
 fn the_shake_is_the_dampings_not_the_servo_rates() {
-    // Under the shake the fixed and disturbance fingers slide in the
-    // slips (up to 0.6 mm at 2 N s/m), steady they barely do (0.03 mm).
-    // Twice the servo rate on half the physics step does not cure it at
-    // 2 N s/m (two slips: the third regrasp ends in a collision); at 5 N
-    // s/m half the servo rate keeps it cured.
-    let shaking_fast = other_fingers_slide(2.0, 0.5e-3, 0.5e-3, 2);
-    assert!(shaking_fast > 0.3e-3, "2 N s/m at 2 kHz: {shaking_fast} m");
-    let steady_slow = other_fingers_slide(5.0, 2e-3, 1e-3, 3);
-    assert!(steady_slow < 0.1e-3, "5 N s/m at 500 Hz: {steady_slow} m");
+    // Twice the servo rate on half the physics step does not cure the 2 N
+    // s/m shake (measured 1.3 rad/s RMS at 2 kHz, 1.6 at 1 kHz); at 5 N
+    // s/m half the servo rate keeps the hold as steady as at 1 kHz (0.14
+    // rad/s). Held in the world, the pivot keeps the fixed and the
+    // disturbance fingers from sliding in the slips even under the shake
+    // (0.03 mm at 2 N s/m; held only by its direction from the roller,
+    // the gait's earlier pivot let them slide up to 0.6 mm).
+    let mut fast = paper_scene(Mode::Planar);
+    fast.physics.dt_s = 0.5e-3;
+    let shaking_fast = roll_wobble_at(&fast, 2.0, 0.5e-3, 3);
+    assert!(shaking_fast > 1.0, "2 N s/m at 2 kHz: {shaking_fast} rad/s");
+    let steady_slow = roll_wobble_at(&paper_scene(Mode::Planar), 5.0, 2e-3, 3);
+    assert!(steady_slow < 0.3, "5 N s/m at 500 Hz: {steady_slow} rad/s");
+    let slide = other_fingers_slide(2.0, 1e-3, 1e-3, 3);
+    assert!(slide < 0.1e-3, "2 N s/m: the others slid {slide} m");
 }

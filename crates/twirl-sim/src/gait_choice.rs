@@ -88,6 +88,19 @@ pub struct PaperSettings {
     pub landing_tilt_deg: f32,
     /// The roll's duration (the travelling finger goes round meanwhile), s.
     pub roll_time_s: f32,
+    /// The pivot holds a world point while two fingers hold, stiff across
+    /// and along its face with the pinch as a bias (off: only its
+    /// direction from the roller is held, and the pair's place is left to
+    /// the holds' give).
+    pub pivot_world_hold: bool,
+    /// The roll's centre feedback, 1/s: the pivot's target moves by this
+    /// times the integral of the centre estimate's error from where the
+    /// regrasp aims it (0: off).
+    pub centre_gain_per_s: f32,
+    /// How much of each regrasp's ending error from where the bar began
+    /// the next rolls aim against, in each regrasp's own frame, 0 to 1
+    /// (0: the rolls aim at the start and the slips' displacement stands).
+    pub home_learning: f32,
     /// The friction coefficient the controller assumes at every contact
     /// (it is never told the simulator's).
     pub nominal_mu: f32,
@@ -110,6 +123,9 @@ impl Default for PaperSettings {
             pivot_start_m: -c.pivot_offset_m,
             landing_tilt_deg: c.landing_tilt_rad.to_degrees(),
             roll_time_s: c.roll_time_s,
+            pivot_world_hold: c.pivot_world_hold,
+            centre_gain_per_s: c.centre_gain_per_s,
+            home_learning: c.home_learning,
             nominal_mu: c.nominal_mu,
             damping_ns_per_m: c.damping_ns_per_m,
         }
@@ -349,6 +365,9 @@ pub fn paper_config(
         landing_offset_m: settings.landing_offset_m,
         landing_tilt_rad: settings.landing_tilt_deg.to_radians(),
         roll_time_s: settings.roll_time_s,
+        pivot_world_hold: settings.pivot_world_hold,
+        centre_gain_per_s: settings.centre_gain_per_s,
+        home_learning: settings.home_learning,
         damping_ns_per_m: settings.damping_ns_per_m,
         pivot_offset_m: pivot_offset(scene),
         ..defaults

@@ -179,6 +179,7 @@ impl RunConfig {
             ),
             ("gait.paper.slip_clearance_m", p.slip_clearance_m),
             ("gait.paper.pivot_start_m", p.pivot_start_m),
+            ("gait.paper.centre_gain_per_s", p.centre_gain_per_s),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(format!("{field} = {value}: must be finite and >= 0"));
@@ -189,6 +190,13 @@ impl RunConfig {
                 "gait.paper.expected_slip_deg = {}: must be at least 0 and under 45 (the roll \
                  makes up the rest of 60 degrees)",
                 p.expected_slip_deg
+            ));
+        }
+        if !(p.home_learning.is_finite() && (0.0..=1.0).contains(&p.home_learning)) {
+            return Err(format!(
+                "gait.paper.home_learning = {}: must be from 0 to 1 (a fraction of each \
+                 regrasp's ending error)",
+                p.home_learning
             ));
         }
         if !(p.landing_tilt_deg.is_finite() && (0.0..85.0).contains(&p.landing_tilt_deg)) {
@@ -500,6 +508,21 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "gait.paper.roll_time_s",
         "The roll's duration (the travelling finger goes round meanwhile), s.",
+    ),
+    (
+        "gait.paper.pivot_world_hold",
+        "The pivot holds a world point while two fingers hold (off: only its direction from \
+         the roller, the bar's place left to the holds' give).",
+    ),
+    (
+        "gait.paper.centre_gain_per_s",
+        "The roll's centre feedback, 1/s: the pivot's target moves by this times the \
+         integral of the centre estimate's error from the regrasp's aim (0: off).",
+    ),
+    (
+        "gait.paper.home_learning",
+        "How much of each regrasp's ending error from the start the next rolls aim against, \
+         0 to 1 (0: the slips' displacement of the centre stands).",
     ),
     (
         "gait.paper.nominal_mu",

@@ -56,9 +56,30 @@
 //!   centre round by about the pinch width times the roll (20 mm a
 //!   regrasp here), out of a real hand's workspace. P therefore carries
 //!   its fingertip round the centre estimate (`recentre`, 1 by default),
-//!   and brings the estimate back home, so the bar turns in place; Q still
-//!   rolls about P. At `recentre = 0` P stands still and the bar turns
-//!   about it.
+//!   so the bar turns in place; Q still rolls about P. At `recentre = 0`
+//!   P stands still and the bar turns about it.
+//! - Where each regrasp leaves the bar. While two fingers hold, P holds a
+//!   world point (`pivot_world_hold`: stiff across and along its face,
+//!   the pinch a bias into it). Held only by its direction from Q (its
+//!   origin on Q's fingertip, as Q's is on P's), the pair's place was left
+//!   to the holds' give: the roll ended 1.5-2.7 mm off its aim and the
+//!   landing pushed the bar 2.5 mm more. The slip then turns the bar
+//!   about P, which moves its centre by design (about 3 mm at 6 degrees
+//!   here), and it does so alike in every regrasp's own frame (face A's
+//!   normal, `forward_b`), the roles and the face pair turning with the
+//!   bar. So each roll aims the centre estimate at the start less that
+//!   displacement, learnt from the regrasps before in their own frames
+//!   (`home_learning`; the first regrasp aims at the start), and closes a
+//!   loop on the estimate while two fingers hold (`centre_gain_per_s`:
+//!   P's target moves by the integral of the estimate's error from its
+//!   planned place; a translation, the turn is Q's). Every regrasp then
+//!   ends near where the bar began: measured over 30 regrasps, planar
+//!   and 3D, with 0.2 mm of placement error (README, "What moves the
+//!   bar"), each revolution moves the centre under 0.5 mm, the first
+//!   included, where without the aim the regrasps ended at three places
+//!   4-6 mm round the start. The stiffer hold also keeps the slip when
+//!   the pusher's friction is above the nominal mu (README, "Robustness
+//!   of the paper gait").
 //! - The contacts must creep. At the slip's end the pusher and Q share a
 //!   face; next regrasp Q lifts (it is H) and the pusher is P, and the old
 //!   P is the new Q, behind the pusher's foot by where the pusher stopped.
@@ -85,22 +106,23 @@
 //!   behind P's foot (`landing_offset_m`), the slip's predicted end leaves
 //!   0.5 mm before Q (`slip_clearance_m`), and the pattern holds P 3.65 mm
 //!   behind the faces' middle (`pivot_offset_m`, where the hand starts).
-//!   The simulated bar turns 5.7-6.8 degrees from the pusher's first
-//!   contact (5.6-5.9 with the bar free in 3D), within max(1 degree, 30 %)
+//!   The simulated bar turns 5.9-6.9 degrees from the pusher's first
+//!   contact (5.8-6.4 with the bar free in 3D), within max(1 degree, 30 %)
 //!   of eq 13's prediction in every regrasp (README, "What moves the
 //!   bar"). The earlier design, 12.3 mm and 1.5 mm for 5 degrees, turned
-//!   3.0-3.9. The price is friction above the nominal mu: at 0.55 and 0.6
-//!   the pusher stops slipping after a few regrasps and, landing farther
-//!   back, walks the pattern off the faces in 15-22 regrasps, where the
-//!   earlier design lasted 30 (and failed at 0.3, which this one does
-//!   not). Where the hand starts matters because the pattern keeps P's
-//!   place: starting P and Q 4.5 mm from the middle (the place the earlier
-//!   rule, half of the landing offset less 5 mm, gave for 14 mm) every
-//!   third slip stops at 4.8 degrees.
+//!   3.0-3.9. Above the nominal mu (0.55 and more) the pusher stops
+//!   slipping after a few regrasps and the roll makes up the turn; the
+//!   pattern is made for r_f 5 mm, and at 2 and 3 mm the run ends in a
+//!   collision within five regrasps (README, "Robustness of the paper
+//!   gait", against the earlier design). Where the hand starts matters
+//!   because the pattern keeps P's place: starting P and Q 4.5 mm from
+//!   the middle (the place the earlier rule, half of the landing offset
+//!   less 5 mm, gave for 14 mm) every third slip stopped at 4.8 degrees
+//!   (measured with the pivot's earlier hold).
 //!
 //! What moves the bar, measured in twirl-sim (planar, 40 mm hexagon, r_f
 //! 5 mm, mu 0.5; README, "What moves the bar"): about 89 % of each
-//! regrasp's turn comes from the roll, 5.7-6.8 degrees from the slip (the
+//! regrasp's turn comes from the roll, 5.9-6.9 degrees from the slip (the
 //! pusher sliding, in every regrasp), under a degree from the landing and
 //! the turn before the pusher touches.
 //!

@@ -110,8 +110,18 @@ pub struct PaperGait {
     /// This regrasp's pivot fraction (see `PaperConfig::pivot_follow`).
     pivot_follow: f32,
     /// Where the bar's centre was estimated at the first regrasp, world,
-    /// m: each roll brings the estimate back there.
+    /// m: each regrasp is aimed to end there.
     home: Vector3<f32>,
+    /// Where this regrasp's roll brings the centre estimate, world, m:
+    /// home less the landing and slip's learnt displacement.
+    aim: Vector3<f32>,
+    /// The landing and slip's displacement of the centre as learnt from
+    /// the regrasps so far, in a regrasp's start frame (along face A's
+    /// outward normal, along `forward_b`), m.
+    learnt_shift: Vector2<f32>,
+    /// The pivot's target offset that the roll's centre feedback has
+    /// integrated this regrasp, world, m.
+    centre_correction: Vector3<f32>,
 }
 
 /// The in-plane angle of `v` in the basis (e1, e2), rad.
@@ -168,6 +178,9 @@ impl PaperGait {
             last: None,
             pivot_now: zero,
             home: zero,
+            aim: zero,
+            learnt_shift: Vector2::zeros(),
+            centre_correction: zero,
             roller_follow: config.roller_follow,
             planned_f3: zero,
             disturbance_tangential: config.disturbance_tangential_n,
@@ -175,6 +188,7 @@ impl PaperGait {
         };
         gait.begin_regrasp(senses, None)?;
         gait.home = gait.start.centre;
+        gait.aim = gait.home;
         gait.first_pair_angle = gait.pair_angle();
         gait.roll = gait.roll_for_regrasp();
         gait.plan_roll()?;
@@ -209,6 +223,11 @@ impl PaperGait {
     /// The estimate of the bar's centre at the last tick, world, m.
     pub fn centre_estimate(&self) -> Vector3<f32> {
         self.in_world_now(&self.start.centre, &self.pivot_now)
+    }
+
+    /// Where this regrasp's roll brings the centre estimate, world, m.
+    pub fn centre_aim(&self) -> Vector3<f32> {
+        self.aim
     }
 
     /// The set points of the last tick, `None` before the first.
@@ -298,6 +317,7 @@ impl PaperGait {
         self.turn = self.turn_estimate(senses);
         self.advance(dt_s, senses)?;
         self.pivot_now = senses.fingertips[self.roles.p];
+        self.correct_centre(dt_s);
         let commands = self.commands(senses)?;
         let distal = self.distal_angles(senses);
         let o = self.config.orientation;
@@ -396,9 +416,13 @@ impl PaperGait {
                 {
                     let carried =
                         self.in_world_now(&self.start.centre, &senses.fingertips[self.roles.p]);
+                    self.learn_shift(&carried);
                     self.regrasp = self.regrasp.saturating_add(1);
                     self.roles = self.roles.next();
                     self.begin_regrasp(senses, Some(carried))?;
+                    self.aim = self.home
+                        - (self.start.normal_a * self.learnt_shift.x
+                            + self.start.forward_b * self.learnt_shift.y);
                     self.roll = self.roll_for_regrasp();
                     self.plan_roll()?;
                     self.enter(Phase::Lift, senses)?;
@@ -474,7 +498,53 @@ impl PaperGait {
             centre,
         };
         self.turn = 0.0;
+        self.centre_correction = Vector3::zeros();
         Ok(())
+    }
+
+    /// The centre estimate's planned place, `progress` (0 to 1) through
+    /// the roll: from where the regrasp began to its aim.
+    fn planned_centre(&self, progress: f32) -> Vector3<f32> {
+        self.start.centre + (self.aim - self.start.centre) * progress
+    }
+
+    /// The roll's centre feedback: while two fingers hold (the roll, and
+    /// the landing until the pusher's slip is planned), the pivot's target
+    /// moves by the integral of the centre estimate's error from its
+    /// planned place, so the bar is where the regrasp aims it when the
+    /// pusher lands, whatever the holds' give under the roll and the push.
+    /// A translation only: the bar's turn is the roller's.
+    fn correct_centre(&mut self, dt_s: f32) {
+        let c = &self.config;
+        let progress = match self.phase {
+            Phase::Roll => smoothstep(self.phase_time / c.roll_time_s),
+            Phase::Land => 1.0,
+            _ => return,
+        };
+        if c.centre_gain_per_s <= 0.0 || c.recentre <= 0.0 {
+            return;
+        }
+        let error = self
+            .plane
+            .project(&(self.planned_centre(progress) - self.centre_estimate()));
+        self.centre_correction = (self.centre_correction + error * (c.centre_gain_per_s * dt_s))
+            .cap_magnitude(c.centre_correction_max_m);
+    }
+
+    /// At a regrasp's end, with the centre estimate `end`: its error from
+    /// home, in this regrasp's start frame, is added (times
+    /// `home_learning`) to the displacement the next rolls aim against.
+    /// Every regrasp is the same motion in its own frame (the roles and
+    /// the face pair turn with it), so the landing and the slip displace
+    /// the centre alike in each.
+    fn learn_shift(&mut self, end: &Vector3<f32>) {
+        let error = self.plane.project(&(end - self.home));
+        let in_frame = Vector2::new(
+            error.dot(&self.start.normal_a),
+            error.dot(&self.start.forward_b),
+        );
+        self.learnt_shift = (self.learnt_shift + in_frame * self.config.home_learning)
+            .cap_magnitude(self.config.centre_correction_max_m);
     }
 
     /// The angle of the pinched pair's normal, modulo a half turn, rad.
@@ -749,9 +819,26 @@ impl PaperGait {
         // The pivot carries its fingertip round the estimated centre by the
         // commanded roll (recentre 1) or stands (0).
         let centre = self.start.centre;
-        let home = centre + (self.home - centre) * roll_progress;
-        let swung = home + self.rotate(&(p0 - centre), s * self.roll * roll_progress);
-        out[p].target = p0 + (swung - p0) * c.recentre;
+        let swung = self.planned_centre(roll_progress)
+            + self.rotate(&(p0 - centre), s * self.roll * roll_progress);
+        let pivot_target = p0 + (swung - p0 + self.centre_correction) * c.recentre;
+        out[p].target = pivot_target;
+        if c.pivot_world_hold {
+            // Held in the world: the pinch as a bias into face A, about a
+            // point across the bar, stiff both ways in the plane, so that
+            // the pair's place is the pivot's, not only their chord's
+            // direction.
+            let n_a = self.rotate(&self.start.normal_a, s * self.turn);
+            let anchor = pivot_target - n_a * c.tip_width_m();
+            out[p] = Command {
+                origin: Origin::World(anchor),
+                origin_at: anchor,
+                target: pivot_target,
+                bias: pinch,
+                stiffness: Vector3::repeat(k_hold),
+                damping: c.damping_ns_per_m,
+            };
+        }
         let chord_now = self.rotate(&(q0 - p0), s * self.chord_turn * roll_progress);
         let roller = Command {
             origin: Origin::Fingertip(p),

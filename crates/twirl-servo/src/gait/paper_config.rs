@@ -90,6 +90,20 @@ pub struct PaperConfig {
     /// to where it was at the first regrasp (undoing the slips' swings).
     /// The roller rides on the pivot either way.
     pub recentre: f32,
+    /// The roll's centre feedback, 1/s: while two fingers hold, the pivot's
+    /// target moves by this times the integral of the centre estimate's
+    /// error from its planned place (0: off, the holds' give stands).
+    pub centre_gain_per_s: f32,
+    /// The pivot holds a world point while two fingers hold (stiff across
+    /// and along its face, its pinch a bias), rather than only its
+    /// direction from the roller.
+    pub pivot_world_hold: bool,
+    /// How much of each regrasp's ending error from home the next rolls
+    /// aim against, 0 to 1 (in each regrasp's own frame; 0: off).
+    pub home_learning: f32,
+    /// The most the centre feedback moves the pivot's target, and the most
+    /// displacement the aim learns, m.
+    pub centre_correction_max_m: f32,
     /// The roller's fingertip turn as a fraction of the bar's, at most
     /// (below 0: it turns against the bar, rolling its contact forward
     /// along the face). Each regrasp sets the fraction that rolls the
@@ -209,6 +223,10 @@ impl Default for PaperConfig {
             pivot_follow: 1.0,
             pivot_follow_band: 0.4,
             recentre: 1.0,
+            centre_gain_per_s: 10.0,
+            pivot_world_hold: true,
+            home_learning: 1.0,
+            centre_correction_max_m: 0.008,
             roller_follow: 0.0,
             roller_follow_min: -1.3,
             roller_end_ahead_m: 0.0024,
@@ -301,6 +319,8 @@ impl PaperConfig {
             ("pusher_gap_m", self.pusher_gap_m),
             ("slip_clearance_m", self.slip_clearance_m),
             ("pivot_follow_band", self.pivot_follow_band),
+            ("centre_gain_per_s", self.centre_gain_per_s),
+            ("centre_correction_max_m", self.centre_correction_max_m),
         ];
         for (field, value) in non_negative {
             refuse_config_if(!(value.is_finite() && value >= 0.0), field, value)?;
@@ -323,6 +343,11 @@ impl PaperConfig {
             !(0.0..=1.0).contains(&self.recentre),
             "recentre",
             self.recentre,
+        )?;
+        refuse_config_if(
+            !(0.0..=1.0).contains(&self.home_learning),
+            "home_learning",
+            self.home_learning,
         )?;
         refuse_config_if(
             self.regrasp_angle_rad >= core::f32::consts::PI,

@@ -31,9 +31,15 @@ type Spoil = (fn(&mut PaperConfig), &'static str);
 
 #[test]
 fn a_bad_configuration_is_refused_naming_its_field() {
-    let cases: [Spoil; 5] = [
+    let cases: [Spoil; 8] = [
         (|c| c.push_force_n = f32::NAN, "push_force_n"),
         (|c| c.recentre = 1.5, "recentre"),
+        (|c| c.home_learning = 1.5, "home_learning"),
+        (|c| c.centre_gain_per_s = -1.0, "centre_gain_per_s"),
+        (
+            |c| c.centre_correction_max_m = f32::INFINITY,
+            "centre_correction_max_m",
+        ),
         (|c| c.roller_follow_min = 0.5, "roller_follow_min"),
         (
             |c| c.expected_slip_rad = c.regrasp_angle_rad,
@@ -148,4 +154,84 @@ fn every_target_moves_continuously_across_the_phase_changes() {
         worst < 1e-3,
         "largest step of a target in one tick: {worst} m"
     );
+}
+
+/// The pivot's set point through the first regrasp's two-finger phases
+/// (lift, roll, landing), on fixed senses, every fingertip `shift` from
+/// where the gait started: its origin, and its target.
+fn pivot_through_two_finger_phases(
+    config: PaperConfig,
+    shift: Vector3<f32>,
+) -> Vec<(Origin, Vector3<f32>)> {
+    let mut gait = PaperGait::new(config, &pattern()).unwrap();
+    let mut senses = pattern();
+    for tip in senses.fingertips.iter_mut() {
+        *tip += shift;
+    }
+    let mut out = Vec::new();
+    while gait.regrasp() == 0 {
+        let sp = gait.update(0.001, &senses).unwrap();
+        if gait.phase() == Phase::Slip {
+            break;
+        }
+        let p = gait.roles().p;
+        out.push((
+            sp[p].origin,
+            sp[p].cartesian_target(&origin_at(&sp[p], &senses)).unwrap(),
+        ));
+    }
+    out
+}
+
+#[test]
+fn the_pivot_holds_a_world_point_unless_told_to_hold_its_direction_only() {
+    let held = pivot_through_two_finger_phases(PaperConfig::default(), Vector3::zeros());
+    assert!(held.len() > 1000);
+    // After the first phase's blend from the grasp the gait starts in.
+    assert!(
+        held[100..]
+            .iter()
+            .all(|(o, _)| matches!(o, Origin::World(_)))
+    );
+    let earlier = pivot_through_two_finger_phases(
+        PaperConfig {
+            pivot_world_hold: false,
+            ..PaperConfig::default()
+        },
+        Vector3::zeros(),
+    );
+    let q = PaperGait::new(PaperConfig::default(), &pattern())
+        .unwrap()
+        .roles()
+        .q;
+    assert!(earlier.iter().all(|(o, _)| *o == Origin::Fingertip(q)));
+}
+
+#[test]
+fn the_rolls_centre_feedback_moves_the_pivot_and_stays_bounded() {
+    // The bar (every fingertip) 1 mm off where the regrasp began and
+    // never following the pivot: the integral of the centre estimate's
+    // error winds up, moving the pivot's target back against the offset,
+    // never by more than its bound.
+    let bound = PaperConfig::default().centre_correction_max_m;
+    let shift = Vector3::new(0.001, 0.0, 0.0);
+    let open = pivot_through_two_finger_phases(
+        PaperConfig {
+            centre_gain_per_s: 0.0,
+            ..PaperConfig::default()
+        },
+        shift,
+    );
+    let closed = pivot_through_two_finger_phases(PaperConfig::default(), shift);
+    assert_eq!(open.len(), closed.len());
+    let moved = open
+        .iter()
+        .zip(&closed)
+        .map(|((_, a), (_, b))| (a - b).norm())
+        .fold(0.0, f32::max);
+    assert!(moved > 1e-3, "{moved} m");
+    assert!(moved <= bound * (1.0 + 1e-4), "{moved} m against {bound} m");
+    // Against the offset: the last target is pulled back along -x.
+    let (a, b) = (open.last().unwrap().1, closed.last().unwrap().1);
+    assert!(b.x < a.x - 1e-3, "{a:?} {b:?}");
 }
