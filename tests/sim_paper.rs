@@ -271,6 +271,26 @@ fn the_rolls_two_finger_hold_does_not_shake() {
 }
 
 #[test]
+fn a_smaller_fingertip_lands_nearer_and_slips_in_every_regrasp() {
+    // At r_f 3 mm the pusher lands 12 mm behind the pivot (9 mm plus
+    // r_f), and every slip turns the bar 5.7-6.8 degrees (measured over
+    // 12 regrasps), within eq 13's tolerance; landing 14 mm behind, as at
+    // 5 mm, the pusher stopped slipping in the third regrasp and the run
+    // ended in a finger collision in the fifth.
+    let mut config = SimConfig::for_mode(Mode::Planar);
+    config.hand.fingertip_radius_m = 0.003;
+    let s = twirl_within(&paper_scene_of(config), 12.0, 6, 0.05);
+    assert_eq!(s.regrasps.len(), 6, "{:?}", s.failure);
+    for r in &s.regrasps {
+        assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
+        let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
+        let turn = r.slip_phase_rotation_deg;
+        assert!(turn >= 5.0, "{r:?}");
+        assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
+    }
+}
+
+#[test]
 fn the_rectangle_twirls_sixty_degrees_a_regrasp() {
     // Sixty degrees a regrasp follows from the role cycle, not the
     // hexagon: one parallel face pair is held for good and is back at its

@@ -73,7 +73,8 @@ pub struct PaperSettings {
     /// roll is commanded to 60 degrees less this.
     pub expected_slip_deg: f32,
     /// Where the pusher lands: this far behind the pivot's foot on the
-    /// landing face, m.
+    /// landing face, m; 0 (the default): follows the fingertip radius
+    /// ([`PaperConfig::landing_offset_for`], 14 mm at 5 mm).
     pub landing_offset_m: f32,
     /// Where the pattern holds the bar: the pivot (finger 1) and the
     /// roller (the thumb) start this far either side of their faces'
@@ -108,6 +109,18 @@ pub struct PaperSettings {
     pub damping_ns_per_m: f32,
 }
 
+impl PaperSettings {
+    /// The landing offset for fingertips of radius `fingertip_radius_m`:
+    /// `landing_offset_m`, or the design's when it is 0, m.
+    pub fn landing_offset_for(&self, fingertip_radius_m: f32) -> f32 {
+        if self.landing_offset_m > 0.0 {
+            self.landing_offset_m
+        } else {
+            PaperConfig::landing_offset_for(fingertip_radius_m)
+        }
+    }
+}
+
 impl Default for PaperSettings {
     fn default() -> Self {
         let c = PaperConfig::default();
@@ -119,7 +132,7 @@ impl Default for PaperSettings {
             disturbance_tangential_max_n: c.disturbance_tangential_max_n,
             slip_clearance_m: c.slip_clearance_m,
             expected_slip_deg: c.expected_slip_rad.to_degrees(),
-            landing_offset_m: c.landing_offset_m,
+            landing_offset_m: 0.0,
             pivot_start_m: -c.pivot_offset_m,
             landing_tilt_deg: c.landing_tilt_rad.to_degrees(),
             roll_time_s: c.roll_time_s,
@@ -329,7 +342,8 @@ pub fn paper_config(
     // A fingertip whose foot is nearer a corner than r_f tan(e/2) (e the
     // corner's exterior angle) touches the next face too.
     let defaults = PaperConfig::default();
-    let span = settings.landing_offset_m + defaults.roller_end_ahead_m;
+    let landing_offset_m = settings.landing_offset_for(r_f);
+    let span = landing_offset_m + defaults.roller_end_ahead_m;
     let n = section.face_count();
     let next = section.face((faces[1] + 1) % n);
     let cos_e = (a.inward_normal[0] * next.inward_normal[0]
@@ -339,7 +353,7 @@ pub fn paper_config(
     if span + 2.0 * corner_margin > face_length_m + 1e-6 {
         return Err(ConfigError::new(
             "gait.paper.landing_offset_m",
-            settings.landing_offset_m,
+            landing_offset_m,
             format!(
                 "the pattern needs {:.1} mm of face (landing to roller, plus {:.1} mm at each \
                  end for the fingertip to clear the next face) and the held faces are {:.1} mm \
@@ -362,7 +376,7 @@ pub fn paper_config(
         disturbance_tangential_max_n: settings.disturbance_tangential_max_n,
         slip_clearance_m: settings.slip_clearance_m,
         expected_slip_rad: settings.expected_slip_deg.to_radians(),
-        landing_offset_m: settings.landing_offset_m,
+        landing_offset_m,
         landing_tilt_rad: settings.landing_tilt_deg.to_radians(),
         roll_time_s: settings.roll_time_s,
         pivot_world_hold: settings.pivot_world_hold,

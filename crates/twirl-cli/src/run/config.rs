@@ -157,12 +157,6 @@ impl RunConfig {
                 0.0,
                 f32::MAX,
             ),
-            (
-                "gait.paper.landing_offset_m",
-                p.landing_offset_m,
-                0.0,
-                f32::MAX,
-            ),
         ] {
             if !(value.is_finite() && value > low && value < high) {
                 return Err(format!("{field} = {value}: must be finite and > 0"));
@@ -180,6 +174,7 @@ impl RunConfig {
             ("gait.paper.slip_clearance_m", p.slip_clearance_m),
             ("gait.paper.pivot_start_m", p.pivot_start_m),
             ("gait.paper.centre_gain_per_s", p.centre_gain_per_s),
+            ("gait.paper.landing_offset_m", p.landing_offset_m),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(format!("{field} = {value}: must be finite and >= 0"));
@@ -494,7 +489,8 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "gait.paper.landing_offset_m",
-        "Where the pusher lands: this far behind the pivot's foot on the landing face, m.",
+        "Where the pusher lands: this far behind the pivot's foot on the landing face, m; 0: \
+         follows the fingertip radius (9 mm plus r_f, at most 14 mm).",
     ),
     (
         "gait.paper.pivot_start_m",

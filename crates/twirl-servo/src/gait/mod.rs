@@ -103,7 +103,8 @@
 //!   where H lands and Q caps H's slide (eq 13: about 0.8 mm a degree at
 //!   r_f 5 mm on the 40 mm hexagon's 23 mm faces), and with it the slip.
 //!   The design plans 6 degrees (`expected_slip_rad`): H lands 14 mm
-//!   behind P's foot (`landing_offset_m`), the slip's predicted end leaves
+//!   behind P's foot (`landing_offset_m`; 9 mm plus r_f below 5 mm,
+//!   [`PaperConfig::landing_offset_for`]), the slip's predicted end leaves
 //!   0.5 mm before Q (`slip_clearance_m`), and the pattern holds P 3.65 mm
 //!   behind the faces' middle (`pivot_offset_m`, where the hand starts).
 //!   The simulated bar turns 5.9-6.9 degrees from the pusher's first
@@ -111,10 +112,9 @@
 //!   of eq 13's prediction in every regrasp (README, "What moves the
 //!   bar"). The earlier design, 12.3 mm and 1.5 mm for 5 degrees, turned
 //!   3.0-3.9. Above the nominal mu (0.55 and more) the pusher stops
-//!   slipping after a few regrasps and the roll makes up the turn; the
-//!   pattern is made for r_f 5 mm, and at 2 and 3 mm the run ends in a
-//!   collision within five regrasps (README, "Robustness of the paper
-//!   gait", against the earlier design). Where the hand starts matters
+//!   slipping after a few regrasps and the roll makes up the turn; at r_f
+//!   4 and 4.5 mm too, after 6 and 4 (README, "What moves the bar", and
+//!   "Robustness of the paper gait"). Where the hand starts matters
 //!   because the pattern keeps P's place: starting P and Q 4.5 mm from
 //!   the middle (the place the earlier rule, half of the landing offset
 //!   less 5 mm, gave for 14 mm) every third slip stopped at 4.8 degrees

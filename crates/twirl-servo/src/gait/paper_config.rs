@@ -67,7 +67,8 @@ pub struct PaperConfig {
     pub slip_clearance_m: f32,
     /// Where H lands: this far behind the pivot's foot on the landing
     /// face, along the face, fingertip line, m ("behind" is against the
-    /// way the pusher slides).
+    /// way the pusher slides); [`PaperConfig::landing_offset_for`] the
+    /// fingertip radius by default.
     pub landing_offset_m: f32,
     /// Where the pivot's contact sits on its face at a regrasp's start,
     /// from the face's middle in the sliding sense, m: the design's
@@ -218,7 +219,7 @@ impl Default for PaperConfig {
             disturbance_from_statics: true,
             disturbance_tangential_max_n: 0.6,
             slip_clearance_m: 0.0005,
-            landing_offset_m: 0.014,
+            landing_offset_m: Self::landing_offset_for(0.005),
             pivot_offset_m: -0.00365,
             pivot_follow: 1.0,
             pivot_follow_band: 0.4,
@@ -259,6 +260,26 @@ impl Default for PaperConfig {
 }
 
 impl PaperConfig {
+    /// The design's landing offset for fingertips of radius
+    /// `fingertip_radius_m` (m): 9 mm plus the radius, at most 14 mm.
+    ///
+    /// Why it shrinks with the fingertip: the slide ends where the next
+    /// regrasp's pivot must be, and the roller has to get ahead of it by
+    /// the time the pusher lands, by creeping along its face, r_f times
+    /// its turn against the bar, which its distal link bounds. With smaller
+    /// fingertips the roller gets less far, so the pusher must land nearer
+    /// for its slide to end where the pattern wants it. Measured in
+    /// twirl-sim (planar, 40 mm hexagon): with 14 mm at every radius the
+    /// pusher stops slipping after 3 regrasps at 4 and 4.5 mm and the runs
+    /// at 2 and 3 mm end in collisions within five; with this rule 2, 2.5,
+    /// 3, 3.5 and 5.5 mm slip in every one of 12 regrasps (README, "What
+    /// moves the bar"). 14 mm is where the 5 mm fingertip's slips are
+    /// longest (6 degrees planned) before the pattern no longer fits the
+    /// 23 mm faces.
+    pub fn landing_offset_for(fingertip_radius_m: f32) -> f32 {
+        0.014 - (0.005 - fingertip_radius_m).max(0.0)
+    }
+
     /// The distance between the fingertip lines of the two pinched faces:
     /// W + 2 r_f, m.
     pub(super) fn tip_width_m(&self) -> f32 {

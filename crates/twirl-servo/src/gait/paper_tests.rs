@@ -235,3 +235,14 @@ fn the_rolls_centre_feedback_moves_the_pivot_and_stays_bounded() {
     let (a, b) = (open.last().unwrap().1, closed.last().unwrap().1);
     assert!(b.x < a.x - 1e-3, "{a:?} {b:?}");
 }
+
+#[test]
+fn the_landing_offset_follows_the_fingertip_below_5_mm() {
+    assert_eq!(PaperConfig::landing_offset_for(0.005), 0.014);
+    assert_eq!(PaperConfig::landing_offset_for(0.007), 0.014);
+    assert_eq!(PaperConfig::default().landing_offset_m, 0.014);
+    let at_3 = PaperConfig::landing_offset_for(0.003);
+    assert!((at_3 - 0.012).abs() < 1e-6, "{at_3}");
+    let at_2 = PaperConfig::landing_offset_for(0.002);
+    assert!((at_2 - 0.011).abs() < 1e-6, "{at_2}");
+}
