@@ -47,6 +47,19 @@ fn assert_paper_regrasp(r: &RegraspRecord, other_limit_deg: f64) {
     assert!(r.other_rotation_deg.abs() < other_limit_deg, "{r:?}");
 }
 
+/// What the paper's slip shows in a regrasp: the pusher is the finger
+/// that slid, and the bar's turn from its first contact is at least the
+/// issue's 5 degrees and within max(1 degree, 30 %) of eq 13's. Returns
+/// the turn and eq 13's, degrees.
+fn assert_the_pushers_slip_follows_eq_13(r: &RegraspRecord) -> (f64, f64) {
+    assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
+    let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
+    let turn = r.slip_phase_rotation_deg;
+    assert!(turn >= 5.0, "{r:?}");
+    assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
+    (turn, beta)
+}
+
 #[test]
 fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
     let config = paper_scene(Mode::Planar);
@@ -107,11 +120,7 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // for the turn it makes (scaled linearly from the predicted turn,
     // exact to 2 % at these few degrees).
     for r in &s.regrasps {
-        assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
-        let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
-        let turn = r.slip_phase_rotation_deg;
-        assert!(turn >= 5.0, "{r:?}");
-        assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
+        let (turn, beta) = assert_the_pushers_slip_follows_eq_13(r);
         let predicted = f64::from(r.predicted_slide_m.unwrap());
         let slide = f64::from(r.slide_m[pusher_of(r.index)]);
         assert!(
@@ -207,11 +216,7 @@ fn three_d_the_paper_gait_twirls_with_the_bar_free() {
     assert_eq!(s.regrasps.len(), 4, "{:?}", s.failure);
     for r in &s.regrasps {
         assert_paper_regrasp(r, 8.0);
-        assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
-        let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
-        let turn = r.slip_phase_rotation_deg;
-        assert!(turn >= 5.0, "{r:?}");
-        assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
+        assert_the_pushers_slip_follows_eq_13(r);
         let moved = r.roll_rotation_deg + r.slip_phase_rotation_deg;
         assert!(moved >= 0.98 * r.rotation_deg, "{r:?}");
     }
@@ -282,11 +287,7 @@ fn a_smaller_fingertip_lands_nearer_and_slips_in_every_regrasp() {
     let s = twirl_within(&paper_scene_of(config), 12.0, 6, 0.05);
     assert_eq!(s.regrasps.len(), 6, "{:?}", s.failure);
     for r in &s.regrasps {
-        assert_eq!(r.slipped_finger, Some(pusher_of(r.index)), "{r:?}");
-        let beta = f64::from(*r.predicted_slip_rotation_deg.as_ref().unwrap());
-        let turn = r.slip_phase_rotation_deg;
-        assert!(turn >= 5.0, "{r:?}");
-        assert!((turn - beta).abs() <= f64::max(1.0, 0.3 * beta), "{r:?}");
+        assert_the_pushers_slip_follows_eq_13(r);
     }
 }
 
