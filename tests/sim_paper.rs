@@ -94,7 +94,7 @@ fn planar_the_paper_gait_turns_a_revolution_by_roll_and_slip() {
 fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // The command line's run: 12 regrasps, fingers never pressing on each
     // other, each regrasp 60 +- 10 degrees with at least 98 % of it from
-    // the roll and the slip (measured 99.4-100.1 %).
+    // the roll and the slip (measured 99.4-99.9 %).
     let config = paper_scene(Mode::Planar);
     let start = Scene::new(&config).unwrap().bar_pose().position;
     let s = twirl_within(&config, 24.0, 12, 0.05);
@@ -109,14 +109,14 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     // is the finger that slides, and F3theta chosen at the landing with eq
     // 13 (on the grasp the joint sensors show) makes eq 13 apply each time.
     // Measured from the pusher's first contact, the turn is at least the
-    // issue's 5 degrees (5.9-6.9) and within its max(1 degree, 30 %) of
-    // eq 13's (6.0-6.4, with the fingertips' radius: F1r along the line
+    // issue's 5 degrees (6.0-6.9) and within its max(1 degree, 30 %) of
+    // eq 13's (6.0-6.2, with the fingertips' radius: F1r along the line
     // between the centres, the bar turning about the fixed finger's
     // centre) in every regrasp (30 of 30 over 30 regrasps; with rapier's
     // contact recycling, which the default turns off, 10 of 12 with the
     // earlier design: crates/twirl-sim/README.md, "Contact recycling").
-    // The pusher slides 4.3-5.2 mm, 0.83-1.02 of eq 13's 5.0-5.3 mm and
-    // within max(0.5 mm, 30 %) of it in every regrasp; 0.88-0.91 of it
+    // The pusher slides 4.3-5.2 mm, 0.85-1.02 of eq 13's 4.9-5.2 mm and
+    // within max(0.5 mm, 30 %) of it in every regrasp; 0.87-0.91 of it
     // for the turn it makes (scaled linearly from the predicted turn,
     // exact to 2 % at these few degrees).
     for r in &s.regrasps {
@@ -139,7 +139,7 @@ fn planar_defaults_twirl_two_revolutions_without_a_failure() {
     }
     // Each revolution, the first from the starting grasp included, leaves
     // the bar's centre under 1 mm from where the last left it (measured
-    // 0.36 and 0.01 mm; over 30 regrasps 0.36, 0.01, 0.02, 0.21 and 0.03):
+    // 0.35 and 0.03 mm; over 30 regrasps 0.35, 0.03, 0.01, 0.03 and 0.10):
     // each roll aims the centre estimate ahead of the landing and slip's
     // displacement, learnt in each regrasp's own frame, and the pivot,
     // held in the world, puts it there (twirl-servo's gait docs, "Where
@@ -208,9 +208,9 @@ fn eq_13_is_predicted_from_the_commanded_load_at_the_landing() {
 fn three_d_the_paper_gait_twirls_with_the_bar_free() {
     // Free to move and yaw, the bar turns as in the plane: the pusher
     // slides in every regrasp, each slip turns the bar at least 5 degrees
-    // and within max(1 degree, 30 %) of eq 13 (measured 5.8-6.4 degrees
+    // and within max(1 degree, 30 %) of eq 13 (measured 5.9-6.4 degrees
     // against 6.0-6.2 over 12 regrasps), and the roll and the slip make at
-    // least 98 % of each turn (measured 99.4-100.1 %).
+    // least 98 % of each turn (measured 99.4-99.8 %).
     let config = paper_scene(Mode::ThreeD);
     let s = twirl(&config, 8.0, 4);
     assert_eq!(s.regrasps.len(), 4, "{:?}", s.failure);

@@ -89,7 +89,7 @@ pub struct PaperSettings {
     pub landing_tilt_deg: f32,
     /// The roll's duration (the travelling finger goes round meanwhile), s.
     pub roll_time_s: f32,
-    /// The pivot holds a world point while two fingers hold, stiff across
+    /// The pivot holds a world point from the lift to the landing, stiff across
     /// and along its face with the pinch as a bias (off: only its
     /// direction from the roller is held, and the pair's place is left to
     /// the holds' give).

@@ -507,7 +507,7 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     ),
     (
         "gait.paper.pivot_world_hold",
-        "The pivot holds a world point while two fingers hold (off: only its direction from \
+        "The pivot holds a world point from the lift to the landing (off: only its direction from \
          the roller, the bar's place left to the holds' give).",
     ),
     (

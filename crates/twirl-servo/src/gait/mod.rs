@@ -58,8 +58,8 @@
 //!   its fingertip round the centre estimate (`recentre`, 1 by default),
 //!   so the bar turns in place; Q still rolls about P. At `recentre = 0`
 //!   P stands still and the bar turns about it.
-//! - Where each regrasp leaves the bar. While two fingers hold, P holds a
-//!   world point (`pivot_world_hold`: stiff across and along its face,
+//! - Where each regrasp leaves the bar. From the lift to the landing P
+//!   holds a world point (`pivot_world_hold`: stiff across and along its face,
 //!   the pinch a bias into it). Held only by its direction from Q (its
 //!   origin on Q's fingertip, as Q's is on P's), the pair's place was left
 //!   to the holds' give: the roll ended 1.5-2.7 mm off its aim and the
@@ -70,7 +70,7 @@
 //!   bar. So each roll aims the centre estimate at the start less that
 //!   displacement, learnt from the regrasps before in their own frames
 //!   (`home_learning`; the first regrasp aims at the start), and closes a
-//!   loop on the estimate while two fingers hold (`centre_gain_per_s`:
+//!   loop on the estimate through the roll (`centre_gain_per_s`:
 //!   P's target moves by the integral of the estimate's error from its
 //!   planned place; a translation, the turn is Q's). Every regrasp then
 //!   ends near where the bar began: measured over 30 regrasps, planar
@@ -108,7 +108,7 @@
 //!   0.5 mm before Q (`slip_clearance_m`), and the pattern holds P 3.65 mm
 //!   behind the faces' middle (`pivot_offset_m`, where the hand starts).
 //!   The simulated bar turns 5.9-6.9 degrees from the pusher's first
-//!   contact (5.8-6.4 with the bar free in 3D), within max(1 degree, 30 %)
+//!   contact (5.9-6.4 with the bar free in 3D), within max(1 degree, 30 %)
 //!   of eq 13's prediction in every regrasp (README, "What moves the
 //!   bar"). The earlier design, 12.3 mm and 1.5 mm for 5 degrees, turned
 //!   3.0-3.9. Above the nominal mu (0.55 and more) the pusher stops

@@ -508,17 +508,17 @@ impl PaperGait {
         self.start.centre + (self.aim - self.start.centre) * progress
     }
 
-    /// The roll's centre feedback: while two fingers hold (the roll, and
-    /// the landing until the pusher's slip is planned), the pivot's target
-    /// moves by the integral of the centre estimate's error from its
-    /// planned place, so the bar is where the regrasp aims it when the
-    /// pusher lands, whatever the holds' give under the roll and the push.
-    /// A translation only: the bar's turn is the roller's.
+    /// The roll's centre feedback: through the roll, while two fingers
+    /// hold, the pivot's target moves by the integral of the centre
+    /// estimate's error from its planned place, so the bar is where the
+    /// regrasp aims it when the pusher comes down, whatever the holds'
+    /// give. A translation only (the bar's turn is the roller's), and none
+    /// once the pusher may touch: the landing and the slip command no
+    /// motion of the bar.
     fn correct_centre(&mut self, dt_s: f32) {
         let c = &self.config;
         let progress = match self.phase {
             Phase::Roll => smoothstep(self.phase_time / c.roll_time_s),
-            Phase::Land => 1.0,
             _ => return,
         };
         if c.centre_gain_per_s <= 0.0 || c.recentre <= 0.0 {

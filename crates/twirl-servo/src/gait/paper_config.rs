@@ -87,15 +87,15 @@ pub struct PaperConfig {
     /// back, 0 to 1: at 0 the pivot's fingertip stands still and the bar
     /// turns about it (its centre swings by about the pinch width times
     /// the roll); at 1 the pivot carries its fingertip round the estimated
-    /// centre so that the bar turns in place, and brings that estimate back
-    /// to where it was at the first regrasp (undoing the slips' swings).
+    /// centre so that the bar turns in place, and brings that estimate to
+    /// the regrasp's aim (see `home_learning`).
     /// The roller rides on the pivot either way.
     pub recentre: f32,
-    /// The roll's centre feedback, 1/s: while two fingers hold, the pivot's
+    /// The roll's centre feedback, 1/s: through the roll, the pivot's
     /// target moves by this times the integral of the centre estimate's
     /// error from its planned place (0: off, the holds' give stands).
     pub centre_gain_per_s: f32,
-    /// The pivot holds a world point while two fingers hold (stiff across
+    /// The pivot holds a world point from the lift to the landing (stiff across
     /// and along its face, its pinch a bias), rather than only its
     /// direction from the roller.
     pub pivot_world_hold: bool,
