@@ -225,11 +225,6 @@ impl PaperGait {
         self.in_world_now(&self.start.centre, &self.pivot_now)
     }
 
-    /// Where this regrasp's roll brings the centre estimate, world, m.
-    pub fn centre_aim(&self) -> Vector3<f32> {
-        self.aim
-    }
-
     /// The set points of the last tick, `None` before the first.
     pub fn last_setpoints(&self) -> Option<[FingerSetpoint; 3]> {
         self.last
@@ -720,8 +715,16 @@ impl PaperGait {
 
     /// A world point inside the bar that the fixed finger's hold is about.
     fn fixed_anchor(&self) -> Vector3<f32> {
+        self.across_the_bar_from(&self.fixed_at)
+    }
+
+    /// The point across the pinch from `tip` (a fingertip on face A, world),
+    /// on face B's fingertip line, with the faces turned as the estimate
+    /// has them: what a world hold of P is about, so that its radial bias
+    /// pinches into face A.
+    fn across_the_bar_from(&self, tip: &Vector3<f32>) -> Vector3<f32> {
         let n_a = self.rotate(&self.start.normal_a, self.sign * self.turn);
-        self.fixed_at - n_a * self.config.tip_width_m()
+        tip - n_a * self.config.tip_width_m()
     }
 
     /// H's distance from the landing face's fingertip line (through Q's
@@ -822,23 +825,25 @@ impl PaperGait {
         let swung = self.planned_centre(roll_progress)
             + self.rotate(&(p0 - centre), s * self.roll * roll_progress);
         let pivot_target = p0 + (swung - p0 + self.centre_correction) * c.recentre;
-        out[p].target = pivot_target;
-        if c.pivot_world_hold {
-            // Held in the world: the pinch as a bias into face A, about a
-            // point across the bar, stiff both ways in the plane, so that
-            // the pair's place is the pivot's, not only their chord's
-            // direction.
-            let n_a = self.rotate(&self.start.normal_a, s * self.turn);
-            let anchor = pivot_target - n_a * c.tip_width_m();
-            out[p] = Command {
+        out[p] = if c.pivot_world_hold {
+            // Held in the world: the pinch as a bias into face A, stiff
+            // both ways in the plane, so that the pair's place is the
+            // pivot's, not only their chord's direction.
+            let anchor = self.across_the_bar_from(&pivot_target);
+            Command {
                 origin: Origin::World(anchor),
                 origin_at: anchor,
                 target: pivot_target,
                 bias: pinch,
                 stiffness: Vector3::repeat(k_hold),
                 damping: c.damping_ns_per_m,
-            };
-        }
+            }
+        } else {
+            Command {
+                target: pivot_target,
+                ..out[p]
+            }
+        };
         let chord_now = self.rotate(&(q0 - p0), s * self.chord_turn * roll_progress);
         let roller = Command {
             origin: Origin::Fingertip(p),
