@@ -300,6 +300,7 @@ fn earlier_design() -> twirl_sim::GaitSettings {
     gait.paper.pivot_world_hold = false;
     gait.paper.centre_gain_per_s = 0.0;
     gait.paper.home_learning = 0.0;
+    gait.paper.roller_end_ahead_m = 0.0024;
     gait
 }
 

@@ -292,6 +292,35 @@ fn a_smaller_fingertip_lands_nearer_and_slips_in_every_regrasp() {
 }
 
 #[test]
+fn a_roller_kept_within_its_reach_keeps_every_slip() {
+    // At r_f 4.5 mm the roller's creep along its face each roll (r_f times
+    // its turn against the bar, which its distal link bounds) falls short
+    // of a 2.4 mm end ahead of the pivot: the next pusher gets less room,
+    // its slip ends short, and regrasp by regrasp the slips fade (measured:
+    // under a degree from the sixth regrasp on). The design's end for that
+    // radius (PaperConfig::roller_end_ahead_for, 1.4 mm) keeps the roller
+    // off its bound, and every slip follows eq 13 (measured 6.1-7.0
+    // degrees over 12 regrasps).
+    let mut config = SimConfig::for_mode(Mode::Planar);
+    config.hand.fingertip_radius_m = 0.0045;
+    let config = paper_scene_of(config);
+    let s = twirl_within(&config, 24.0, 12, 0.05);
+    assert_eq!(s.regrasps.len(), 12, "{:?}", s.failure);
+    for r in &s.regrasps {
+        assert_the_pushers_slip_follows_eq_13(r);
+    }
+    let mut gait = GaitSettings::default();
+    gait.paper.roller_end_ahead_m = 0.0024;
+    let far = paper_simulation_with(&config, 0.05, &gait, 1e-3).run(24.0, 12);
+    assert_eq!(far.regrasps.len(), 12, "{:?}", far.failure);
+    let faded = far.regrasps[6..]
+        .iter()
+        .filter(|r| r.slip_phase_rotation_deg < 1.0)
+        .count();
+    assert!(faded >= 3, "{:?}", far.regrasps);
+}
+
+#[test]
 fn the_rectangle_twirls_sixty_degrees_a_regrasp() {
     // Sixty degrees a regrasp follows from the role cycle, not the
     // hexagon: one parallel face pair is held for good and is back at its

@@ -424,3 +424,24 @@ fn a_pivot_start_off_the_faces_is_refused_by_its_name() {
     );
     assert!(!dir.join("run.mcap").exists());
 }
+
+/// The roller's end is refused by its name: below zero as a bad number,
+/// and too far for the held faces with the pattern's span.
+#[test]
+fn a_roller_end_off_the_faces_is_refused_by_its_name() {
+    let dir = scratch("sim-cli", "roller-end");
+    let out = path_in(&dir, "run.mcap");
+    for (value, says) in [("-0.001", "must be finite and >= 0"), ("0.01", "of face")] {
+        let config = dir.join("end.toml");
+        std::fs::write(
+            &config,
+            format!("[gait.paper]\nroller_end_ahead_m = {value}\n"),
+        )
+        .unwrap();
+        refused(
+            &["sim", "--config", config.to_str().unwrap(), "--out", &out],
+            &[&format!("gait.paper.roller_end_ahead_m = {value}"), says],
+        );
+    }
+    assert!(!dir.join("run.mcap").exists());
+}

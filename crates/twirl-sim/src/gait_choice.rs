@@ -76,6 +76,10 @@ pub struct PaperSettings {
     /// landing face, m; 0 (the default): follows the fingertip radius
     /// ([`PaperConfig::landing_offset_for`], 14 mm at 5 mm).
     pub landing_offset_m: f32,
+    /// Where the roller ends each roll: this far ahead of the pivot's foot
+    /// on its face, m; 0 (the default): follows the fingertip radius
+    /// ([`PaperConfig::roller_end_ahead_for`], 1.8 mm at 5 mm).
+    pub roller_end_ahead_m: f32,
     /// Where the pattern holds the bar: the pivot (finger 1) and the
     /// roller (the thumb) start this far either side of their faces'
     /// middles, the pivot behind, m. The gait keeps each regrasp's pivot
@@ -110,6 +114,16 @@ pub struct PaperSettings {
 }
 
 impl PaperSettings {
+    /// The roller's end for fingertips of radius `fingertip_radius_m`:
+    /// `roller_end_ahead_m`, or the design's when it is 0, m.
+    pub fn roller_end_ahead_for(&self, fingertip_radius_m: f32) -> f32 {
+        if self.roller_end_ahead_m > 0.0 {
+            self.roller_end_ahead_m
+        } else {
+            PaperConfig::roller_end_ahead_for(fingertip_radius_m)
+        }
+    }
+
     /// The landing offset for fingertips of radius `fingertip_radius_m`:
     /// `landing_offset_m`, or the design's when it is 0, m.
     pub fn landing_offset_for(&self, fingertip_radius_m: f32) -> f32 {
@@ -133,6 +147,7 @@ impl Default for PaperSettings {
             slip_clearance_m: c.slip_clearance_m,
             expected_slip_deg: c.expected_slip_rad.to_degrees(),
             landing_offset_m: 0.0,
+            roller_end_ahead_m: 0.0,
             pivot_start_m: -c.pivot_offset_m,
             landing_tilt_deg: c.landing_tilt_rad.to_degrees(),
             roll_time_s: c.roll_time_s,
@@ -343,7 +358,8 @@ pub fn paper_config(
     // corner's exterior angle) touches the next face too.
     let defaults = PaperConfig::default();
     let landing_offset_m = settings.landing_offset_for(r_f);
-    let span = landing_offset_m + defaults.roller_end_ahead_m;
+    let roller_end_ahead_m = settings.roller_end_ahead_for(r_f);
+    let span = landing_offset_m + roller_end_ahead_m;
     let n = section.face_count();
     let next = section.face((faces[1] + 1) % n);
     let cos_e = (a.inward_normal[0] * next.inward_normal[0]
@@ -351,13 +367,20 @@ pub fn paper_config(
         .clamp(-1.0, 1.0);
     let corner_margin = r_f * ((1.0 - cos_e) / (1.0 + cos_e).max(1e-6)).sqrt();
     if span + 2.0 * corner_margin > face_length_m + 1e-6 {
+        // Blame the roller's end when it was set, else the landing offset.
+        let (field, value) = if settings.roller_end_ahead_m > 0.0 {
+            ("gait.paper.roller_end_ahead_m", roller_end_ahead_m)
+        } else {
+            ("gait.paper.landing_offset_m", landing_offset_m)
+        };
         return Err(ConfigError::new(
-            "gait.paper.landing_offset_m",
-            landing_offset_m,
+            field,
+            value,
             format!(
                 "the pattern needs {:.1} mm of face (landing to roller, plus {:.1} mm at each \
                  end for the fingertip to clear the next face) and the held faces are {:.1} mm \
-                 long: use a larger bar, a smaller fingertip or a smaller landing offset",
+                 long: use a larger bar, a smaller fingertip, or a smaller landing offset or \
+                 roller end",
                 (span + 2.0 * corner_margin) * 1e3,
                 corner_margin * 1e3,
                 face_length_m * 1e3
@@ -377,6 +400,7 @@ pub fn paper_config(
         slip_clearance_m: settings.slip_clearance_m,
         expected_slip_rad: settings.expected_slip_deg.to_radians(),
         landing_offset_m,
+        roller_end_ahead_m,
         landing_tilt_rad: settings.landing_tilt_deg.to_radians(),
         roll_time_s: settings.roll_time_s,
         pivot_world_hold: settings.pivot_world_hold,

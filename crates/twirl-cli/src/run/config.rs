@@ -175,6 +175,7 @@ impl RunConfig {
             ("gait.paper.pivot_start_m", p.pivot_start_m),
             ("gait.paper.centre_gain_per_s", p.centre_gain_per_s),
             ("gait.paper.landing_offset_m", p.landing_offset_m),
+            ("gait.paper.roller_end_ahead_m", p.roller_end_ahead_m),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(format!("{field} = {value}: must be finite and >= 0"));
@@ -491,6 +492,11 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "gait.paper.landing_offset_m",
         "Where the pusher lands: this far behind the pivot's foot on the landing face, m; 0: \
          follows the fingertip radius (9 mm plus r_f, at most 14 mm).",
+    ),
+    (
+        "gait.paper.roller_end_ahead_m",
+        "Where the roller ends each roll: this far ahead of the pivot's foot on its face, m; 0: \
+         follows the fingertip radius (r_f less 3.2 mm, from 0.5 to 2.4 mm).",
     ),
     (
         "gait.paper.pivot_start_m",

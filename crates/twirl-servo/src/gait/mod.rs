@@ -94,6 +94,16 @@
 //!   `paper_contacts`). Q's share is set each regrasp from where the
 //!   fingertips show it starts (`roller_end_ahead_m`), and P's from where
 //!   the carried centre estimate puts it (`pivot_offset_m`).
+//! - The roller's reach bounds the pattern. Q's turn against the bar is
+//!   bounded (`roller_follow_min`: its distal link must stay off the
+//!   face), so each roll creeps Q at most about r_f x roll x 2.3 along
+//!   its face. A Q held short of its end leaves the next pusher less
+//!   room, the slip stops short and the next Q has farther to go: at the
+//!   bound the slips fade regrasp by regrasp until the roll makes the
+//!   whole turn. So Q's end comes nearer P with smaller fingertips
+//!   ([`PaperConfig::roller_end_ahead_for`]: 2.4 mm at 5 mm, 1.4 at 4.5);
+//!   at 2.4 mm the slips faded at r_f 4 and 4.5 mm. A nearer end at 5 mm
+//!   would leave a margin there too, at the cost of the pusher's room.
 //! - The bar's turn is estimated from the P-Q chord with both contacts
 //!   rolling by the fingertips' own turns (joint angles); the place along
 //!   the faces, which no fingertip observes, is carried by dead reckoning
@@ -112,9 +122,8 @@
 //!   of eq 13's prediction in every regrasp (README, "What moves the
 //!   bar"). The earlier design, 12.3 mm and 1.5 mm for 5 degrees, turned
 //!   3.0-3.9. Above the nominal mu (0.55 and more) the pusher stops
-//!   slipping after a few regrasps and the roll makes up the turn; at r_f
-//!   4 and 4.5 mm too, after 6 and 4 (README, "What moves the bar", and
-//!   "Robustness of the paper gait"). Where the hand starts matters
+//!   slipping after a few regrasps and the roll makes up the turn (README,
+//!   "What moves the bar", and "Robustness of the paper gait"). Where the hand starts matters
 //!   because the pattern keeps P's place: starting P and Q 4.5 mm from
 //!   the middle (the place the earlier rule, half of the landing offset
 //!   less 5 mm, gave for 14 mm) every third slip stopped at 4.8 degrees

@@ -116,7 +116,8 @@ pub struct PaperConfig {
     pub roller_follow_min: f32,
     /// Where the roller should sit at the roll's end: this far ahead of the
     /// pivot's foot on its face, m. Steers the grasp's place along the
-    /// faces, which nothing else observes or holds.
+    /// faces, which nothing else observes or holds. The design's follows
+    /// the fingertip radius ([`PaperConfig::roller_end_ahead_for`]).
     pub roller_end_ahead_m: f32,
     /// How far the landing finger's distal link leans from the landing
     /// face's normal, toward the side behind, rad.
@@ -278,6 +279,29 @@ impl PaperConfig {
     /// 23 mm faces.
     pub fn landing_offset_for(fingertip_radius_m: f32) -> f32 {
         0.014 - (0.005 - fingertip_radius_m).max(0.0)
+    }
+
+    /// The design's roller end (`roller_end_ahead_m`) for fingertips of
+    /// radius `fingertip_radius_m` (m): 2.4 mm, less twice what the radius
+    /// is under 5 mm, at least 0.5 mm (1.4 mm at 4.5 mm).
+    ///
+    /// Why it shrinks with the fingertip: the roller creeps along its face
+    /// each roll by r_f times its turn against the bar, which its distal
+    /// link bounds (`roller_follow_min`), so its reach shrinks with r_f. A
+    /// roller that cannot reach its end leaves the next pusher less room,
+    /// the slip ends short, and the next roller has farther to go: once the
+    /// bound is met the slips fade regrasp by regrasp and the roll makes up
+    /// the turn. Measured in twirl-sim (12 and 30 regrasps): with 2.4 mm at
+    /// every radius the pusher stopped slipping after 6 and 5 regrasps at
+    /// 4 and 4.5 mm planar (after 4 and 3 in 3D); with this rule both slip
+    /// in every regrasp in both modes, within eq 13's tolerance (README,
+    /// "What moves the bar"). At 5 mm a shorter end would leave the reach
+    /// a margin too, and it keeps the slips on rapier2d, but costs the
+    /// room the pusher slides in: with 1.8 mm the travelling finger, which
+    /// runs on past its landing point as its sweep round the bar stops,
+    /// struck the roller in 4 of 32 trials at 0.2 mm of placement error.
+    pub fn roller_end_ahead_for(fingertip_radius_m: f32) -> f32 {
+        (0.0024 - 2.0 * (0.005 - fingertip_radius_m).max(0.0)).max(0.0005)
     }
 
     /// The distance between the fingertip lines of the two pinched faces:

@@ -246,3 +246,13 @@ fn the_landing_offset_follows_the_fingertip_below_5_mm() {
     let at_2 = PaperConfig::landing_offset_for(0.002);
     assert!((at_2 - 0.011).abs() < 1e-6, "{at_2}");
 }
+
+#[test]
+fn the_rollers_end_follows_the_fingertip_below_5_mm() {
+    let at = PaperConfig::roller_end_ahead_for;
+    assert_eq!(at(0.005), 0.0024);
+    assert_eq!(at(0.007), 0.0024);
+    assert_eq!(PaperConfig::default().roller_end_ahead_m, at(0.005));
+    assert!((at(0.0045) - 0.0014).abs() < 1e-6, "{}", at(0.0045));
+    assert_eq!(at(0.002), 0.0005);
+}
