@@ -101,9 +101,9 @@
 //!   room, the slip stops short and the next Q has farther to go: at the
 //!   bound the slips fade regrasp by regrasp until the roll makes the
 //!   whole turn. So Q's end comes nearer P with smaller fingertips
-//!   ([`PaperConfig::roller_end_ahead_for`]: 2.4 mm at 5 mm, 1.4 at 4.5);
-//!   at 2.4 mm the slips faded at r_f 4 and 4.5 mm. A nearer end at 5 mm
-//!   would leave a margin there too, at the cost of the pusher's room.
+//!   ([`PaperConfig::roller_end_ahead_for`]: 2.1 mm at 5 mm, 1.1 at 4.5);
+//!   at 2.4 mm the slips faded at r_f 4 and 4.5 mm and on rapier2d, and
+//!   at 1.8 mm (5 mm) the pusher had too little room.
 //! - The bar's turn is estimated from the P-Q chord with both contacts
 //!   rolling by the fingertips' own turns (joint angles); the place along
 //!   the faces, which no fingertip observes, is carried by dead reckoning
@@ -118,7 +118,7 @@
 //!   0.5 mm before Q (`slip_clearance_m`), and the pattern holds P 3.65 mm
 //!   behind the faces' middle (`pivot_offset_m`, where the hand starts).
 //!   The simulated bar turns 5.9-6.9 degrees from the pusher's first
-//!   contact (5.9-6.4 with the bar free in 3D), within max(1 degree, 30 %)
+//!   contact (5.8-6.3 with the bar free in 3D), within max(1 degree, 30 %)
 //!   of eq 13's prediction in every regrasp (README, "What moves the
 //!   bar"). The earlier design, 12.3 mm and 1.5 mm for 5 degrees, turned
 //!   3.0-3.9. Above the nominal mu (0.55 and more) the pusher stops

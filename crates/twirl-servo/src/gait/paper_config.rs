@@ -231,7 +231,7 @@ impl Default for PaperConfig {
             centre_correction_max_m: 0.008,
             roller_follow: 0.0,
             roller_follow_min: -1.3,
-            roller_end_ahead_m: 0.0024,
+            roller_end_ahead_m: 0.0021,
             landing_tilt_rad: 63.0_f32.to_radians(),
             wrist_stiffness_nm_per_rad: 0.2,
             wrist_damping_nms_per_rad: 1e-3,
@@ -282,26 +282,26 @@ impl PaperConfig {
     }
 
     /// The design's roller end (`roller_end_ahead_m`) for fingertips of
-    /// radius `fingertip_radius_m` (m): 2.4 mm, less twice what the radius
-    /// is under 5 mm, at least 0.5 mm (1.4 mm at 4.5 mm).
+    /// radius `fingertip_radius_m` (m): 2.1 mm at 5 mm, twice the change
+    /// in r_f either way, from 0.5 to 2.4 mm (1.1 mm at 4.5 mm).
     ///
-    /// Why it shrinks with the fingertip: the roller creeps along its face
-    /// each roll by r_f times its turn against the bar, which its distal
-    /// link bounds (`roller_follow_min`), so its reach shrinks with r_f. A
+    /// Why it follows the fingertip: the roller creeps along its face each
+    /// roll by r_f times its turn against the bar, which its distal link
+    /// bounds (`roller_follow_min`), so its reach shrinks with r_f. A
     /// roller that cannot reach its end leaves the next pusher less room,
-    /// the slip ends short, and the next roller has farther to go: once the
-    /// bound is met the slips fade regrasp by regrasp and the roll makes up
-    /// the turn. Measured in twirl-sim (12 and 30 regrasps): with 2.4 mm at
-    /// every radius the pusher stopped slipping after 6 and 5 regrasps at
-    /// 4 and 4.5 mm planar (after 4 and 3 in 3D); with this rule both slip
-    /// in every regrasp in both modes, within eq 13's tolerance (README,
-    /// "What moves the bar"). At 5 mm a shorter end would leave the reach
-    /// a margin too, and it keeps the slips on rapier2d, but costs the
-    /// room the pusher slides in: with 1.8 mm the travelling finger, which
-    /// runs on past its landing point as its sweep round the bar stops,
-    /// struck the roller in 4 of 32 trials at 0.2 mm of placement error.
+    /// the slip ends short, and the next roller has farther to go: once
+    /// the bound is met the slips fade regrasp by regrasp and the roll
+    /// makes up the turn. Measured in twirl-sim (12 regrasps): with 2.4 mm
+    /// at every radius the pusher stopped slipping after 6 and 5 regrasps
+    /// at 4 and 4.5 mm planar (after 4 and 3 in 3D), and at 5 mm after 2
+    /// on rapier2d, whose one-point contact meets the bound sooner; with
+    /// this rule all of them slip in every regrasp (README, "What moves
+    /// the bar"). Nearer still costs the pusher's room: at 1.8 mm (5 mm)
+    /// the travelling finger, which runs on past its landing point as its
+    /// sweep round the bar stops, struck the roller in 4 of 32 trials at
+    /// 0.2 mm of placement error; at 2.1 mm in none.
     pub fn roller_end_ahead_for(fingertip_radius_m: f32) -> f32 {
-        (0.0024 - 2.0 * (0.005 - fingertip_radius_m).max(0.0)).max(0.0005)
+        (0.0021 - 2.0 * (0.005 - fingertip_radius_m)).clamp(0.0005, 0.0024)
     }
 
     /// The distance between the fingertip lines of the two pinched faces:

@@ -248,11 +248,11 @@ fn the_landing_offset_follows_the_fingertip_below_5_mm() {
 }
 
 #[test]
-fn the_rollers_end_follows_the_fingertip_below_5_mm() {
+fn the_rollers_end_follows_the_fingertip_within_its_reach() {
     let at = PaperConfig::roller_end_ahead_for;
-    assert_eq!(at(0.005), 0.0024);
-    assert_eq!(at(0.007), 0.0024);
+    assert!((at(0.005) - 0.0021).abs() < 1e-7, "{}", at(0.005));
     assert_eq!(PaperConfig::default().roller_end_ahead_m, at(0.005));
-    assert!((at(0.0045) - 0.0014).abs() < 1e-6, "{}", at(0.0045));
+    assert!((at(0.0045) - 0.0011).abs() < 1e-6, "{}", at(0.0045));
     assert_eq!(at(0.002), 0.0005);
+    assert_eq!(at(0.007), 0.0024);
 }
