@@ -78,7 +78,7 @@ pub struct PaperSettings {
     pub landing_offset_m: f32,
     /// Where the roller ends each roll: this far ahead of the pivot's foot
     /// on its face, m; 0 (the default): follows the fingertip radius
-    /// ([`PaperConfig::roller_end_ahead_for`], 1.8 mm at 5 mm).
+    /// ([`PaperConfig::roller_end_ahead_for`], 2.1 mm at 5 mm).
     pub roller_end_ahead_m: f32,
     /// Where the pattern holds the bar: the pivot (finger 1) and the
     /// roller (the thumb) start this far either side of their faces'
@@ -117,22 +117,23 @@ impl PaperSettings {
     /// The roller's end for fingertips of radius `fingertip_radius_m`:
     /// `roller_end_ahead_m`, or the design's when it is 0, m.
     pub fn roller_end_ahead_for(&self, fingertip_radius_m: f32) -> f32 {
-        if self.roller_end_ahead_m > 0.0 {
-            self.roller_end_ahead_m
-        } else {
+        set_or(self.roller_end_ahead_m, || {
             PaperConfig::roller_end_ahead_for(fingertip_radius_m)
-        }
+        })
     }
 
     /// The landing offset for fingertips of radius `fingertip_radius_m`:
     /// `landing_offset_m`, or the design's when it is 0, m.
     pub fn landing_offset_for(&self, fingertip_radius_m: f32) -> f32 {
-        if self.landing_offset_m > 0.0 {
-            self.landing_offset_m
-        } else {
+        set_or(self.landing_offset_m, || {
             PaperConfig::landing_offset_for(fingertip_radius_m)
-        }
+        })
     }
+}
+
+/// A length setting: `value` when set (above 0), else the design's.
+fn set_or(value: f32, design: impl FnOnce() -> f32) -> f32 {
+    if value > 0.0 { value } else { design() }
 }
 
 impl Default for PaperSettings {

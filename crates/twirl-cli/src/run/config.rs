@@ -496,7 +496,8 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "gait.paper.roller_end_ahead_m",
         "Where the roller ends each roll: this far ahead of the pivot's foot on its face, m; 0: \
-         follows the fingertip radius (r_f less 3.2 mm, from 0.5 to 2.4 mm).",
+         follows the fingertip radius (2.1 mm at 5 mm, twice the change in r_f either way, from \
+         0.5 to 2.4 mm).",
     ),
     (
         "gait.paper.pivot_start_m",

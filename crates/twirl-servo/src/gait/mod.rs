@@ -123,8 +123,8 @@
 //!   bar"). The earlier design, 12.3 mm and 1.5 mm for 5 degrees, turned
 //!   3.0-3.9. Above the nominal mu (0.55 and more) the pusher stops
 //!   slipping after a few regrasps and the roll makes up the turn (README,
-//!   "What moves the bar", and "Robustness of the paper gait"). Where the hand starts matters
-//!   because the pattern keeps P's place: starting P and Q 4.5 mm from
+//!   "What moves the bar", and "Robustness of the paper gait"). Where the
+//!   hand starts matters because the pattern keeps P's place: starting P and Q 4.5 mm from
 //!   the middle (the place the earlier rule, half of the landing offset
 //!   less 5 mm, gave for 14 mm) every third slip stopped at 4.8 degrees
 //!   (measured with the pivot's earlier hold).

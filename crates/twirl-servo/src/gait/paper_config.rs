@@ -231,7 +231,7 @@ impl Default for PaperConfig {
             centre_correction_max_m: 0.008,
             roller_follow: 0.0,
             roller_follow_min: -1.3,
-            roller_end_ahead_m: 0.0021,
+            roller_end_ahead_m: Self::roller_end_ahead_for(0.005),
             landing_tilt_rad: 63.0_f32.to_radians(),
             wrist_stiffness_nm_per_rad: 0.2,
             wrist_damping_nms_per_rad: 1e-3,
