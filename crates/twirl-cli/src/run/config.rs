@@ -53,7 +53,11 @@ impl Default for RunSettings {
 pub struct RunConfig {
     /// How the run is driven and recorded.
     pub run: RunSettings,
-    /// What ends a run as a failure.
+    /// What ends a run as a failure. A `[failure]` table sets the fields
+    /// it names over the command line's limits ([`cli_failure_limits`]),
+    /// not over twirl-sim's, which leave the jam, the wrong-face and the
+    /// finger-collision checks off.
+    #[serde(deserialize_with = "failure_over_cli_limits")]
     pub failure: FailureLimits,
     /// Which gait drives the hand, and its settings.
     pub gait: GaitSettings,
@@ -61,22 +65,42 @@ pub struct RunConfig {
     pub sim: SimConfig,
 }
 
+/// The failure limits of a command-line run.
+pub fn cli_failure_limits() -> FailureLimits {
+    FailureLimits {
+        // twirl-sim leaves the jam check off; a command-line run should end when the
+        // bar stops turning, as the simulator's own twirl tests do.
+        jam_time_s: 3.0,
+        // Likewise the wrong-face collision: the bar met by a landing finger on the
+        // next face is the paper's "translation ... collides with the finger".
+        wrong_face_deg: WRONG_FACE_DEG,
+        // And two fingers pressing on each other: a travelling finger striking the
+        // pair it goes round is a failure of the gait, not something to push through.
+        finger_collision_n: 0.05,
+        ..FailureLimits::default()
+    }
+}
+
+/// A `[failure]` table over [`cli_failure_limits`]: serde's container
+/// default would fill the fields it leaves out from twirl-sim's
+/// `FailureLimits::default()` instead, turning three checks off unseen.
+fn failure_over_cli_limits<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> Result<FailureLimits, D::Error> {
+    use serde::de::Error;
+    let given = toml::Table::deserialize(deserializer)?;
+    let mut limits = toml::Table::try_from(cli_failure_limits()).map_err(D::Error::custom)?;
+    limits.extend(given);
+    toml::Value::Table(limits)
+        .try_into()
+        .map_err(|e: toml::de::Error| D::Error::custom(e.message()))
+}
+
 impl Default for RunConfig {
     fn default() -> Self {
         Self {
             run: RunSettings::default(),
-            failure: FailureLimits {
-                // twirl-sim leaves the jam check off; a command-line run should end when the
-                // bar stops turning, as the simulator's own twirl tests do.
-                jam_time_s: 3.0,
-                // Likewise the wrong-face collision: the bar met by a landing finger on the
-                // next face is the paper's "translation ... collides with the finger".
-                wrong_face_deg: WRONG_FACE_DEG,
-                // And two fingers pressing on each other: a travelling finger striking the
-                // pair it goes round is a failure of the gait, not something to push through.
-                finger_collision_n: 0.05,
-                ..FailureLimits::default()
-            },
+            failure: cli_failure_limits(),
             gait: GaitSettings::default(),
             sim: SimConfig::default(),
         }
@@ -656,6 +680,21 @@ mod tests {
     use twirl_sim::{BarShape, Mode};
 
     #[test]
+    fn a_failure_table_keeps_the_limits_it_does_not_name() {
+        let c = RunConfig::from_toml("[failure]\nyaw_deg = 5.0\n", "f.toml").unwrap();
+        assert_eq!(
+            c.failure,
+            FailureLimits {
+                yaw_deg: 5.0,
+                ..cli_failure_limits()
+            }
+        );
+        // The checks twirl-sim leaves off stay on.
+        assert!(c.failure.jam_time_s > 0.0 && c.failure.wrong_face_deg > 0.0);
+        assert!(c.failure.finger_collision_n > 0.0);
+    }
+
+    #[test]
     fn the_documented_default_reads_back_as_the_default() {
         let text = documented_default_toml().unwrap();
         assert_eq!(
@@ -696,6 +735,8 @@ mod tests {
 
     #[test]
     fn bad_files_name_the_file_field_and_value() {
+        let e = RunConfig::from_toml("[failure]\nyaw = 5.0\n", "run.toml").unwrap_err();
+        assert!(e.to_string().contains("yaw"), "{e}");
         let e = RunConfig::from_toml("[sim.bar]\nmass_kg = -1.0\n", "run.toml").unwrap_err();
         assert_eq!(
             e.to_string(),
