@@ -216,3 +216,40 @@ fn an_overload_slips_every_contact_at_the_friction_limit() {
         }
     }
 }
+
+#[test]
+fn each_fingertip_contact_is_solved_once_and_carries_the_same_load() {
+    // The planar layout's distal link passes through its fingertip's line
+    // and touched the bar at the same spot; its contacts there are dropped
+    // before the solver (`physics.dedupe_fingertip_contacts`, on in
+    // rapier3d). The hold is the same with one solve as with two: the same
+    // normal forces read back, the bar as still.
+    for mode in [Mode::Planar, Mode::ThreeD] {
+        let hold = |dedupe| {
+            let mut config = SimConfig::for_layout(mode, HandLayoutKind::Planar);
+            config.physics.dedupe_fingertip_contacts = dedupe;
+            run_hold(&config, PinchGains::default(), 500)
+        };
+        let (once, tracker, _) = hold(None);
+        let (twice, _, _) = hold(Some(false));
+        assert!(tracker.max_translation() < 1e-4, "{mode}");
+        for f in 0..3 {
+            let (a, b) = (once.finger_contact(f), twice.finger_contact(f));
+            assert!(a.touching && b.touching, "{mode} finger {f}");
+            // The link's end cap made two points more (measured: 3 points
+            // a fingertip once, 5 twice).
+            assert!(
+                a.points < b.points && a.points > 0,
+                "{mode} finger {f}: {} points once, {} twice",
+                a.points,
+                b.points
+            );
+            assert!(
+                (a.normal_force - b.normal_force).abs() < 1e-3 * b.normal_force,
+                "{mode} finger {f}: {} N once, {} N twice",
+                a.normal_force,
+                b.normal_force
+            );
+        }
+    }
+}

@@ -61,8 +61,9 @@ fn the_estimate_follows_the_bar_where_the_fingertips_see_it() {
         // (measured 0.01 mm at worst).
         assert!(e.across_m.worst < 0.1e-3, "{mode:?}: {e:?}");
         // The angle over the whole run, the two-finger roll included (where
-        // it is reckoned from the rolling contacts): measured 0.04 degree
-        // RMS, 0.07 at worst. The roll reckons it from both contacts'
+        // it is reckoned from the rolling contacts): measured 0.07 degree
+        // RMS, 0.10 at worst (0.04 and 0.07 with each fingertip contact
+        // solved twice, before `physics.dedupe_fingertip_contacts`). The roll reckons it from both contacts'
         // places, so each regrasp anchors the last slip's pusher afresh
         // from the fixed finger (twirl-sim's `PoseTracking`): carried by
         // the rolling model through its slide, its place was off by the

@@ -145,10 +145,12 @@ fn loading_friction(edit: impl Fn(&mut SimConfig)) -> Vec<(f32, f32)> {
 fn a_one_point_contact_slides_while_it_loads_where_the_line_contact_holds() {
     // rapier 0.36 with its stabilization sweep and its contact recycling
     // (rapier's defaults): measured, the line contact (2-5 points) stops
-    // finger 2 with 0.13 N of friction at once; one point (rapier2d's
-    // disc, or rapier3d's fingertip without its line) lets it slide at
-    // 10-16 mm/s with under 0.01 N, against the 0.5 N that mu = 0.5
-    // allows at 1 N. Without the stabilization sweep the point still
+    // finger 2 with 0.13 N of friction at once (a creep of 2.1 mm/s in
+    // the first step, 0.7 by the third; 1.7 and 0.4 with the distal
+    // link's duplicate of it solved too, `dedupe_fingertip_contacts =
+    // false`); one point (rapier2d's disc, or rapier3d's fingertip without
+    // its line) lets it slide at 10-16 mm/s with under 0.01 N, against
+    // the 0.5 N that mu = 0.5 allows at 1 N. Without the stabilization sweep the point still
     // slides from its second step; it holds only with contacts made afresh
     // each step as well (twirl's default, `contact_recycling = false`,
     // under which the line holds and, with the sweep, the point still
@@ -156,9 +158,9 @@ fn a_one_point_contact_slides_while_it_loads_where_the_line_contact_holds() {
     // re-measured.
     let recycled = |c: &mut SimConfig| c.physics.contact_recycling = true;
     let line = loading_friction(recycled);
-    assert!(line[0].0 > 0.1 && line[0].1 < 2e-3, "{line:?}");
+    assert!(line[0].0 > 0.1 && line[0].1 < 3e-3, "{line:?}");
     let slides = |c: &[(f32, f32)]| c.iter().all(|&(t, v)| t < 0.01 && v > 5e-3);
-    let holds = |c: &[(f32, f32)]| c.iter().all(|&(_, v)| v < 2e-3);
+    let holds = |c: &[(f32, f32)]| c.iter().all(|&(_, v)| v < 3e-3);
     let disc = loading_friction(|c| {
         recycled(c);
         c.physics.planar_engine = PlanarEngine::Rapier2d;

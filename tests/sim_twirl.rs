@@ -131,11 +131,12 @@ fn placement_error_fails_by_collision_unequal_friction_does_not() {
             .run(seconds, regrasps)
     };
     // (what, finger, offset, the regrasps completed before the collision):
-    // measured 1, 5 and 6.
+    // measured 1, 5 and 4 (6 with the distal links' duplicate fingertip
+    // contacts solved too, before `physics.dedupe_fingertip_contacts`).
     let cases = [
         ("finger 1 placed 4 mm back", 1, -0.004, 1..=2),
         ("finger 1 placed 3 mm back", 1, -0.003, 4..=6),
-        ("the thumb placed 4 mm forward", 0, 0.004, 5..=7),
+        ("the thumb placed 4 mm forward", 0, 0.004, 3..=7),
     ];
     for (name, finger, offset, completed) in cases {
         let s = run([0.5; 3], finger, offset, 9.0, 12);

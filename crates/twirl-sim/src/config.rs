@@ -307,6 +307,14 @@ pub struct PhysicsConfig {
     /// Whether rapier reuses a pair's contacts while its relative pose
     /// moved less than its recycle distance, instead of recomputing them.
     pub contact_recycling: bool,
+    /// Whether each planar-layout distal link's contacts with the bar
+    /// that its fingertip's line collider covers are dropped before the
+    /// solver, so each fingertip contact is solved once (the link's
+    /// contacts elsewhere stay). Unset: on in rapier3d (about 1.1x faster
+    /// a step), off in rapier2d (its one-point contact needs the second
+    /// solve to hold the bar). The crate docs' "One contact a fingertip"
+    /// has the measurements.
+    pub dedupe_fingertip_contacts: Option<bool>,
     /// rapier's length scale, m: its tolerances (allowed penetration,
     /// prediction distance) scale with it. 1 cm suits a centimetre scene.
     pub length_unit_m: f32,
@@ -330,6 +338,7 @@ impl Default for PhysicsConfig {
             // of eq 13 (measured; the cause is not established: README,
             // "Contact recycling, off").
             contact_recycling: false,
+            dedupe_fingertip_contacts: None,
             length_unit_m: 0.01,
         }
     }

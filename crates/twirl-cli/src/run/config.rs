@@ -588,6 +588,12 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "Whether contacts of pairs that barely moved are reused.",
     ),
     (
+        "sim.physics.dedupe_fingertip_contacts",
+        "Whether a distal link's contacts that its fingertip's line covers are dropped, so \
+         each fingertip contact is solved once (planar layout; unset: on in rapier3d, off in \
+         rapier2d).",
+    ),
+    (
         "sim.physics.length_unit_m",
         "rapier's length scale, m: its tolerances scale with it.",
     ),

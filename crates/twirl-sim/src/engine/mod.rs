@@ -19,6 +19,7 @@
 mod convert;
 pub(crate) mod planar;
 pub(crate) mod spatial;
+mod tip_cover;
 
 use nalgebra::{Isometry3, Vector3};
 

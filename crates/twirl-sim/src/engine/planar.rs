@@ -18,6 +18,7 @@ use rapier2d::prelude::*;
 
 use super::ContactImpulses;
 use super::convert::planar::{pose_to_na, rotation_angle, rotation_to_na, to_glam, to_na};
+use super::tip_cover::{COVER_MARGIN_M, TipCover};
 use crate::bar_section::BarSection;
 use crate::config::SimConfig;
 use crate::config_error::ConfigError;
@@ -63,7 +64,10 @@ pub(crate) struct PlanarWorld {
     bar: RigidBodyHandle,
     bar_collider: ColliderHandle,
     fingers: [FingerBodies; 3],
+    hook: CoverHook,
 }
+
+super::tip_cover::cover_hook!(rapier2d, |p| to_na(p, 0.0));
 
 /// The refusal of a hand this engine cannot build.
 fn not_planar(value: impl std::fmt::Display, why: &str) -> ConfigError {
@@ -92,11 +96,14 @@ impl PlanarWorld {
         world.integration_parameters = super::integration_parameters!(rapier2d, config);
         let (bar, bar_collider) = insert_bar(&mut world, config, section)?;
         let [a, b, c] = [0, 1, 2].map(|i| insert_finger(&mut world, config, setup, i));
+        let fingers = [a?, b?, c?];
+        let hook = cover_distal_links(&mut world, config, setup, &fingers, bar_collider);
         Ok(Self {
             world,
             bar,
             bar_collider,
-            fingers: [a?, b?, c?],
+            fingers,
+            hook,
         })
     }
 
@@ -129,7 +136,7 @@ impl PlanarWorld {
                 rb.add_torque(bar_moment.z, true);
             }
         }
-        self.world.step();
+        self.world.step_with_events(&self.hook, &());
     }
 
     pub fn bar_pose(&self) -> BarPose {
@@ -242,7 +249,14 @@ impl PlanarWorld {
             // collider 1 along -normal.
             let dir1 = -manifold.data.normal;
             let tangent = Vector::new(-dir1.y, dir1.x);
-            for point in &manifold.points {
+            // Only the points the solver saw this step: a point it left
+            // out (`CoverHook`) keeps the impulse of its last solve.
+            let solved = manifold
+                .data
+                .solver_contacts
+                .iter()
+                .filter_map(|c| manifold.points.get(c.contact_indices()[0] as usize));
+            for point in solved {
                 let d = &point.data;
                 if d.impulse <= 0.0 {
                     continue;
@@ -293,6 +307,47 @@ fn insert_bar(
         .friction_combine_rule(CoefficientCombineRule::Multiply)
         .restitution(0.0);
     Ok(world.insert(RigidBodyBuilder::dynamic().can_sleep(false), collider))
+}
+
+/// The hook that drops each distal link's contacts inside its fingertip's
+/// disc (`physics.dedupe_fingertip_contacts`, off unless set): the shaft's capsule has the
+/// disc's radius, so its cap there is the disc itself. With no line the
+/// shaft is the fingertip and nothing is dropped.
+fn cover_distal_links(
+    world: &mut PhysicsWorld,
+    config: &SimConfig,
+    setup: &HandSetup,
+    fingers: &[FingerBodies; 3],
+    bar: ColliderHandle,
+) -> CoverHook {
+    // Off unless asked for: rapier2d's one-point contact slides while it
+    // loads, and with one solve of it a finger lets the bar go.
+    if !(config.physics.dedupe_fingertip_contacts.unwrap_or(false)
+        && config.hand.fingertip_line_length_m > 0.0)
+    {
+        return CoverHook::default();
+    }
+    let covers = setup
+        .geometry
+        .fingers
+        .iter()
+        .zip(fingers)
+        .filter_map(|(finger, bodies)| {
+            // The shaft is the distal link's first collider, the disc its last.
+            let (Some(&link), 2) = (bodies.tip_colliders.first(), bodies.tip_colliders.len())
+            else {
+                return None;
+            };
+            let tip = finger.joints[2].link;
+            let cover = TipCover {
+                centre: Vector3::new(tip.x, tip.y, 0.0),
+                axis: Vector3::z(),
+                radius_m: finger.fingertip_radius + COVER_MARGIN_M,
+                half_length_m: 0.0,
+            };
+            Some((link, cover))
+        });
+    CoverHook::new(&mut world.colliders, bar, covers)
 }
 
 fn insert_finger(

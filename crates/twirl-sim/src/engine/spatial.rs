@@ -18,6 +18,7 @@ use super::ContactImpulses;
 use super::convert::spatial::{
     array_to_glam, pose_to_na, rotation_to_glam, rotation_to_na, to_glam, to_na,
 };
+use super::tip_cover::{COVER_MARGIN_M, TipCover};
 use crate::bar_section::BarSection;
 use crate::config::{HandLayoutKind, Mode, SimConfig};
 use crate::config_error::ConfigError;
@@ -55,7 +56,10 @@ pub(crate) struct SpatialWorld {
     bar: RigidBodyHandle,
     bar_collider: ColliderHandle,
     fingers: [FingerBodies; 3],
+    hook: CoverHook,
 }
+
+super::tip_cover::cover_hook!(rapier3d, to_na);
 
 impl SpatialWorld {
     /// Builds the bar and the fingers of `setup`, at rest.
@@ -70,11 +74,13 @@ impl SpatialWorld {
         world.integration_parameters = super::integration_parameters!(rapier3d, config);
         let (bar, bar_collider) = insert_bar(&mut world, config, section)?;
         let fingers = [0, 1, 2].map(|i| insert_finger(&mut world, config, setup, i, shape));
+        let hook = cover_distal_links(&mut world, config, setup, &fingers, bar_collider);
         Ok(Self {
             world,
             bar,
             bar_collider,
             fingers,
+            hook,
         })
     }
 
@@ -109,7 +115,7 @@ impl SpatialWorld {
                 rb.add_torque(to_glam(bar_moment), true);
             }
         }
-        self.world.step();
+        self.world.step_with_events(&self.hook, &());
     }
 
     pub fn bar_pose(&self) -> BarPose {
@@ -234,7 +240,14 @@ impl SpatialWorld {
             // rapier's normal points out of collider 1; the impulse pushes
             // collider 1 along -normal.
             let dir1 = -manifold.data.normal;
-            for point in &manifold.points {
+            // Only the points the solver saw this step: a point it left
+            // out (`CoverHook`) keeps the impulse of its last solve.
+            let solved = manifold
+                .data
+                .solver_contacts
+                .iter()
+                .filter_map(|c| manifold.points.get(c.contact_indices()[0] as usize));
+            for point in solved {
                 let d = &point.data;
                 if d.impulse <= 0.0 {
                     continue;
@@ -317,6 +330,47 @@ fn insert_bar(
         body = body.locked_axes(LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y);
     }
     Ok(world.insert(body, collider))
+}
+
+/// The hook that drops each planar-layout distal link's contacts inside
+/// its fingertip's line capsule (`physics.dedupe_fingertip_contacts`); on
+/// any other hand, or with no line, it drops nothing.
+fn cover_distal_links(
+    world: &mut PhysicsWorld,
+    config: &SimConfig,
+    setup: &HandSetup,
+    fingers: &[FingerBodies; 3],
+    bar: ColliderHandle,
+) -> CoverHook {
+    let h = &config.hand;
+    if !(config.physics.dedupe_fingertip_contacts.unwrap_or(true)
+        && h.layout == HandLayoutKind::Planar
+        && h.fingertip_line_length_m > 0.0)
+    {
+        return CoverHook::default();
+    }
+    let covers = setup
+        .geometry
+        .fingers
+        .iter()
+        .zip(fingers)
+        .filter_map(|(finger, bodies)| {
+            // The distal link's own capsule is its first collider, the line
+            // its last.
+            let (Some(&link), 2) = (bodies.tip_colliders.first(), bodies.tip_colliders.len())
+            else {
+                return None;
+            };
+            let joint = &finger.joints[2];
+            let cover = TipCover {
+                centre: joint.link,
+                axis: joint.axis.normalize(),
+                radius_m: finger.fingertip_radius + COVER_MARGIN_M,
+                half_length_m: 0.5 * h.fingertip_line_length_m,
+            };
+            Some((link, cover))
+        });
+    CoverHook::new(&mut world.colliders, bar, covers)
 }
 
 fn insert_finger(
