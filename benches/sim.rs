@@ -9,7 +9,15 @@
 //! - `physics step`: `Scene::step` (rapier's pipeline and the joint
 //!   torques) on those scenes while the
 //!   Jacobian-transpose pinch holds the bar, with the pinch's torques
-//!   (under 1 % of a step).
+//!   (under 1 % of a step); and on the two rapier3d scenes with each
+//!   fingertip contact solved twice, as before twirl dropped the distal
+//!   link's duplicate (`physics.dedupe_fingertip_contacts = false`), so
+//!   the lever's ratio is measured in one process.
+//! - after criterion (with `--bench`): the same pair in lockstep, each
+//!   rapier3d scene with its fingertip contacts solved once and twice
+//!   stepped in alternating blocks of 250 steps, 20 blocks each, and the
+//!   median of the blocks' time ratios printed: the machine's load moves
+//!   both alike, which criterion's one-after-the-other groups do not.
 //! - `full loop step`: `Simulation::step` with the same pinch as
 //!   controller: joint sensors, controller, physics, bar tracker, contact
 //!   ground truth, regrasp record and failure monitor.
@@ -33,7 +41,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::measurement::WallTime;
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group};
 use twirl::servo::gait::GaitConfig;
 use twirl::sim::{
     FailureLimits, Mode, PinchGains, PinchHold, PlanarEngine, Scene, SimConfig, Simulation,
@@ -121,10 +129,27 @@ fn time_steps(clock: Clock, iters: u64, mut step: impl FnMut()) -> Duration {
     clock.now() - start
 }
 
+/// The rapier3d scenes with the distal link's contacts inside the
+/// fingertip kept: each fingertip contact solved twice.
+fn duplicate_contact_scenes() -> [(&'static str, SimConfig); 2] {
+    let twice = |mode| {
+        let mut c = SimConfig::for_mode(mode);
+        c.physics.dedupe_fingertip_contacts = Some(false);
+        c
+    };
+    [
+        (
+            "planar, fingertip contacts solved twice",
+            twice(Mode::Planar),
+        ),
+        ("3d, fingertip contacts solved twice", twice(Mode::ThreeD)),
+    ]
+}
+
 fn physics_step(c: &mut Criterion) {
     let mut group = step_group(c, "physics step");
     let clock = Clock::new();
-    for (name, config) in scenes() {
+    for (name, config) in scenes().into_iter().chain(duplicate_contact_scenes()) {
         let mut scene = Scene::new(&config).expect("default scene");
         let hold = pinch(&scene, &config);
         let start = scene.bar_pose().position;
@@ -200,5 +225,65 @@ fn twirl_first_second(c: &mut Criterion) {
     group.finish();
 }
 
+/// A settled pinch scene: the scene and its hold.
+fn settled(config: &SimConfig) -> (Scene, PinchHold) {
+    let mut scene = Scene::new(config).expect("default scene");
+    let hold = pinch(&scene, config);
+    for _ in 0..SETTLE_STEPS {
+        scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
+        scene.step();
+    }
+    (scene, hold)
+}
+
+/// The lockstep ratio of one physics step with each fingertip contact
+/// solved once to one with it solved twice (see the module docs).
+fn dedupe_lockstep() {
+    const BLOCK: usize = 250;
+    const BLOCKS: usize = 20;
+    let clock = Clock::new();
+    let pairs = scenes()
+        .into_iter()
+        .filter(|(name, _)| !name.contains("rapier2d"))
+        .zip(duplicate_contact_scenes());
+    for ((name, once_config), (_, twice_config)) in pairs {
+        let mut once = settled(&once_config);
+        let mut twice = settled(&twice_config);
+        let block = |(scene, hold): &mut (Scene, PinchHold)| {
+            time_steps(clock, BLOCK as u64, || {
+                scene.set_joint_torques(&hold.torques(&scene.joint_sensors()));
+                scene.step();
+            })
+        };
+        let mut ratios = Vec::with_capacity(BLOCKS);
+        let (mut t_once, mut t_twice) = (Duration::ZERO, Duration::ZERO);
+        for _ in 0..BLOCKS {
+            let a = block(&mut once);
+            let b = block(&mut twice);
+            t_once += a;
+            t_twice += b;
+            ratios.push(b.as_secs_f64() / a.as_secs_f64());
+        }
+        ratios.sort_by(f64::total_cmp);
+        let per_step = |t: Duration| t.as_secs_f64() * 1e6 / (BLOCK * BLOCKS) as f64;
+        println!(
+            "physics step/{name}, lockstep: solved once {:.1} us, twice {:.1} us; \
+             twice/once median {:.3} (blocks {:.3} to {:.3})",
+            per_step(t_once),
+            per_step(t_twice),
+            ratios[BLOCKS / 2],
+            ratios[0],
+            ratios[BLOCKS - 1]
+        );
+    }
+}
+
 criterion_group!(benches, physics_step, full_loop_step, twirl_first_second);
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    if std::env::args().any(|a| a == "--bench") {
+        dedupe_lockstep();
+    }
+    Criterion::default().configure_from_args().final_summary();
+}
