@@ -445,3 +445,22 @@ fn a_roller_end_off_the_faces_is_refused_by_its_name() {
     }
     assert!(!dir.join("run.mcap").exists());
 }
+
+#[test]
+fn an_approach_clearance_that_is_not_outside_the_face_is_refused_by_its_name() {
+    let dir = scratch("sim-cli", "approach");
+    let out = path_in(&dir, "run.mcap");
+    for value in ["0.0", "-1.0", "nan"] {
+        let config = dir.join("approach.toml");
+        std::fs::write(
+            &config,
+            format!("[gait.paper]\napproach_clearance_radii = {value}\n"),
+        )
+        .unwrap();
+        refused(
+            &["sim", "--config", config.to_str().unwrap(), "--out", &out],
+            &["gait.paper.approach_clearance_radii", "must be finite and > 0"],
+        );
+    }
+    assert!(!dir.join("run.mcap").exists());
+}

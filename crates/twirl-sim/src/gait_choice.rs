@@ -91,6 +91,9 @@ pub struct PaperSettings {
     /// face's normal, toward behind, degrees. The fingers start leaned by
     /// the same pattern (see [`paper_leans`]).
     pub landing_tilt_deg: f32,
+    /// Where the travelling finger's path ends, outside the landing face,
+    /// in fingertip radii: it comes down from there beside the roller.
+    pub approach_clearance_radii: f32,
     /// The roll's duration (the travelling finger goes round meanwhile), s.
     pub roll_time_s: f32,
     /// The pivot holds a world point from the lift to the landing, stiff across
@@ -151,6 +154,7 @@ impl Default for PaperSettings {
             roller_end_ahead_m: 0.0,
             pivot_start_m: -c.pivot_offset_m,
             landing_tilt_deg: c.landing_tilt_rad.to_degrees(),
+            approach_clearance_radii: c.approach_clearance_radii,
             roll_time_s: c.roll_time_s,
             pivot_world_hold: c.pivot_world_hold,
             centre_gain_per_s: c.centre_gain_per_s,
@@ -403,6 +407,7 @@ pub fn paper_config(
         landing_offset_m,
         roller_end_ahead_m,
         landing_tilt_rad: settings.landing_tilt_deg.to_radians(),
+        approach_clearance_radii: settings.approach_clearance_radii,
         roll_time_s: settings.roll_time_s,
         pivot_world_hold: settings.pivot_world_hold,
         centre_gain_per_s: settings.centre_gain_per_s,

@@ -219,6 +219,13 @@ impl RunConfig {
                 p.home_learning
             ));
         }
+        if !(p.approach_clearance_radii.is_finite() && p.approach_clearance_radii > 0.0) {
+            return Err(format!(
+                "gait.paper.approach_clearance_radii = {}: must be finite and > 0 (fingertip \
+                 radii outside the landing face)",
+                p.approach_clearance_radii
+            ));
+        }
         if !(p.landing_tilt_deg.is_finite() && (0.0..85.0).contains(&p.landing_tilt_deg)) {
             return Err(format!(
                 "gait.paper.landing_tilt_deg = {}: must be at least 0 and under 85 (beyond, the \
@@ -531,6 +538,11 @@ const FIELD_DOCS: &[(&str, &str)] = &[
     (
         "gait.paper.landing_tilt_deg",
         "The landing finger's distal lean from the face normal, toward behind, degrees.",
+    ),
+    (
+        "gait.paper.approach_clearance_radii",
+        "Where the travelling finger's path ends outside the landing face, in fingertip radii \
+         (it comes down from there beside the roller).",
     ),
     (
         "gait.paper.roll_time_s",

@@ -60,8 +60,12 @@ pub fn capped_duration_s(regrasps: u32, base_duration_s: f64) -> f64 {
 }
 
 /// Other seeds a refused trial is tried with: if the simulator takes any of them, the
-/// refusal came from the trial's random draw, not from a value of the spec.
-const OTHER_SEEDS: u64 = 4;
+/// refusal came from the trial's random draw, not from a value of the spec. Placement
+/// noise of 1-3 mm refuses up to 3 draws in 8 (two fingertips 11 mm apart overlap:
+/// README, "Robustness"), and with 4 other seeds a 128-trial sweep of it stopped on a
+/// false bad spec (examples/robustness/approach.toml); with 16 a trial is mistaken about
+/// once in 10^7 (each try is a scene build, milliseconds).
+const OTHER_SEEDS: u64 = 16;
 
 /// Draws and checks every trial of `spec`: each configuration is read into the real
 /// configuration types, checked, and built into a scene and a gait, as `twirl sim` does

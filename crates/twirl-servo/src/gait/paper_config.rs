@@ -166,9 +166,11 @@ pub struct PaperConfig {
     pub travel_clearance_m: f32,
     /// Where H's travel ends, outside the landing face, in fingertip
     /// radii: H comes down from there beside the roller's fingertip, so the
-    /// gap it must clear scales with r_f. 1.2 (6 mm at r_f = 5 mm) is where
-    /// a travelling finger least often meets the roller; the README's
-    /// robustness section measures it.
+    /// gap it must clear scales with r_f. 1.2 (6 mm at r_f = 5 mm) by
+    /// default, where H's distal link passes the roller's with 2.4 mm to
+    /// spare when the fingers are placed exactly; under 2-3 mm of
+    /// placement error 2.4 met the roller least often (the README's
+    /// robustness section, `examples/robustness/approach.toml`).
     pub approach_clearance_radii: f32,
     /// Land at least this long, s.
     pub land_min_time_s: f32,
