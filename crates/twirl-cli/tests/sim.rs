@@ -459,7 +459,10 @@ fn an_approach_clearance_that_is_not_outside_the_face_is_refused_by_its_name() {
         .unwrap();
         refused(
             &["sim", "--config", config.to_str().unwrap(), "--out", &out],
-            &["gait.paper.approach_clearance_radii", "must be finite and > 0"],
+            &[
+                "gait.paper.approach_clearance_radii",
+                "must be finite and > 0",
+            ],
         );
     }
     assert!(!dir.join("run.mcap").exists());
