@@ -242,11 +242,11 @@ fn dedupe_lockstep() {
     const BLOCK: usize = 250;
     const BLOCKS: usize = 20;
     let clock = Clock::new();
-    let pairs = scenes()
-        .into_iter()
-        .filter(|(name, _)| !name.contains("rapier2d"))
-        .zip(duplicate_contact_scenes());
-    for ((name, once_config), (_, twice_config)) in pairs {
+    let rapier3d =
+        |c: &SimConfig| c.mode == Mode::ThreeD || c.physics.planar_engine == PlanarEngine::Rapier3d;
+    for (name, once_config) in scenes().into_iter().filter(|(_, c)| rapier3d(c)) {
+        let mut twice_config = once_config.clone();
+        twice_config.physics.dedupe_fingertip_contacts = Some(false);
         let mut once = settled(&once_config);
         let mut twice = settled(&twice_config);
         let block = |(scene, hold): &mut (Scene, PinchHold)| {

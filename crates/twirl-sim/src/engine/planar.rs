@@ -18,7 +18,7 @@ use rapier2d::prelude::*;
 
 use super::ContactImpulses;
 use super::convert::planar::{pose_to_na, rotation_angle, rotation_to_na, to_glam, to_na};
-use super::tip_cover::{COVER_MARGIN_M, TipCover};
+use super::tip_cover::{COVER_MARGIN_M, TipCover, covered_links};
 use crate::bar_section::BarSection;
 use crate::config::SimConfig;
 use crate::config_error::ConfigError;
@@ -310,9 +310,9 @@ fn insert_bar(
 }
 
 /// The hook that drops each distal link's contacts inside its fingertip's
-/// disc (`physics.dedupe_fingertip_contacts`, off unless set): the shaft's capsule has the
-/// disc's radius, so its cap there is the disc itself. With no line the
-/// shaft is the fingertip and nothing is dropped.
+/// disc (`physics.dedupe_fingertip_contacts`, off unless set): the shaft's
+/// capsule has the disc's radius, so its cap there is the disc itself.
+/// With no line the shaft is the fingertip and nothing is dropped.
 fn cover_distal_links(
     world: &mut PhysicsWorld,
     config: &SimConfig,
@@ -322,31 +322,19 @@ fn cover_distal_links(
 ) -> CoverHook {
     // Off unless asked for: rapier2d's one-point contact slides while it
     // loads, and with one solve of it a finger lets the bar go.
-    if !(config.physics.dedupe_fingertip_contacts.unwrap_or(false)
-        && config.hand.fingertip_line_length_m > 0.0)
-    {
+    if !config.physics.dedupe_fingertip_contacts.unwrap_or(false) {
         return CoverHook::default();
     }
-    let covers = setup
-        .geometry
-        .fingers
-        .iter()
-        .zip(fingers)
-        .filter_map(|(finger, bodies)| {
-            // The shaft is the distal link's first collider, the disc its last.
-            let (Some(&link), 2) = (bodies.tip_colliders.first(), bodies.tip_colliders.len())
-            else {
-                return None;
-            };
-            let tip = finger.joints[2].link;
-            let cover = TipCover {
-                centre: Vector3::new(tip.x, tip.y, 0.0),
-                axis: Vector3::z(),
-                radius_m: finger.fingertip_radius + COVER_MARGIN_M,
-                half_length_m: 0.0,
-            };
-            Some((link, cover))
-        });
+    let tips = fingers.iter().map(|b| b.tip_colliders.as_slice());
+    let covers = covered_links(setup, tips, |finger| {
+        let tip = finger.joints[2].link;
+        TipCover {
+            centre: Vector3::new(tip.x, tip.y, 0.0),
+            axis: Vector3::z(),
+            radius_m: finger.fingertip_radius + COVER_MARGIN_M,
+            half_length_m: 0.0,
+        }
+    });
     CoverHook::new(&mut world.colliders, bar, covers)
 }
 

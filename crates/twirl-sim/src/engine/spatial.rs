@@ -18,7 +18,7 @@ use super::ContactImpulses;
 use super::convert::spatial::{
     array_to_glam, pose_to_na, rotation_to_glam, rotation_to_na, to_glam, to_na,
 };
-use super::tip_cover::{COVER_MARGIN_M, TipCover};
+use super::tip_cover::{COVER_MARGIN_M, TipCover, covered_links};
 use crate::bar_section::BarSection;
 use crate::config::{HandLayoutKind, Mode, SimConfig};
 use crate::config_error::ConfigError;
@@ -342,34 +342,20 @@ fn cover_distal_links(
     fingers: &[FingerBodies; 3],
     bar: ColliderHandle,
 ) -> CoverHook {
-    let h = &config.hand;
-    if !(config.physics.dedupe_fingertip_contacts.unwrap_or(true)
-        && h.layout == HandLayoutKind::Planar
-        && h.fingertip_line_length_m > 0.0)
-    {
+    if !config.physics.dedupe_fingertip_contacts.unwrap_or(true) {
         return CoverHook::default();
     }
-    let covers = setup
-        .geometry
-        .fingers
-        .iter()
-        .zip(fingers)
-        .filter_map(|(finger, bodies)| {
-            // The distal link's own capsule is its first collider, the line
-            // its last.
-            let (Some(&link), 2) = (bodies.tip_colliders.first(), bodies.tip_colliders.len())
-            else {
-                return None;
-            };
-            let joint = &finger.joints[2];
-            let cover = TipCover {
-                centre: joint.link,
-                axis: joint.axis.normalize(),
-                radius_m: finger.fingertip_radius + COVER_MARGIN_M,
-                half_length_m: 0.5 * h.fingertip_line_length_m,
-            };
-            Some((link, cover))
-        });
+    let half_length_m = 0.5 * config.hand.fingertip_line_length_m;
+    let tips = fingers.iter().map(|b| b.tip_colliders.as_slice());
+    let covers = covered_links(setup, tips, |finger| {
+        let joint = &finger.joints[2];
+        TipCover {
+            centre: joint.link,
+            axis: joint.axis.normalize(),
+            radius_m: finger.fingertip_radius + COVER_MARGIN_M,
+            half_length_m,
+        }
+    });
     CoverHook::new(&mut world.colliders, bar, covers)
 }
 

@@ -18,6 +18,9 @@
 //! finger at an inappropriate location".
 
 use nalgebra::Vector3;
+use twirl_core::finger::FingerGeometry;
+
+use crate::hand_setup::HandSetup;
 
 /// How far outside the fingertip's radius a distal-link contact still
 /// counts as the fingertip's, m: the link's capsule and the fingertip have
@@ -49,6 +52,27 @@ impl TipCover {
         let across = (p - self.axis * along).norm();
         along.abs() <= self.half_length_m && across <= self.radius_m
     }
+}
+
+/// Each finger whose distal link carries a fingertip line besides its own
+/// capsule (two colliders in `tip_colliders`, the capsule first): the
+/// capsule's collider and its cover, `cover` made from the finger's
+/// geometry. A finger with no line (another layout, or no line length)
+/// has nothing to cover.
+pub(crate) fn covered_links<'a, H: Copy + 'a>(
+    setup: &'a HandSetup,
+    tip_colliders: impl IntoIterator<Item = &'a [H]> + 'a,
+    cover: impl Fn(&FingerGeometry) -> TipCover + 'a,
+) -> impl Iterator<Item = (H, TipCover)> + 'a {
+    setup
+        .geometry
+        .fingers
+        .iter()
+        .zip(tip_colliders)
+        .filter_map(move |(finger, colliders)| match colliders {
+            [link, _line] => Some((*link, cover(finger))),
+            _ => None,
+        })
 }
 
 /// Defines `CoverHook` in the calling engine's module: `$rapier`'s
