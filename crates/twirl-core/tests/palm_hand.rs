@@ -203,3 +203,83 @@ fn no_finger_reaches_a_face_across_the_bar() {
         assert_eq!(across, 3, "finger {i}");
     }
 }
+
+/// The signed angle about +z from `a` to `b` (both in the x-y plane).
+fn turn_about_z(a: &Vector3<f32>, b: &Vector3<f32>) -> f32 {
+    (a.x * b.y - a.y * b.x).atan2(a.x * b.x + a.y * b.y)
+}
+
+#[test]
+fn a_line_contact_that_rolls_along_its_face_moves_along_the_bar() {
+    // Why no twirl runs on this hand (twirl-sim's README, "The paper's
+    // hand"): the paper gait's role cycle keeps its pattern on the faces
+    // only if the pinch's contacts roll along their faces by more than a
+    // fingertip's width each regrasp. With the distal link along joint 1
+    // and the bar (the line-contact posture), the fingertip's turn about
+    // its own axis is its joint 1 turn, and its height along the bar is
+    // set by its distance from joint 1's axis. Rolling relative to the
+    // face needs that turn to differ from the bar's, so the distance and
+    // the height change. Over mounts from just outside the contacts'
+    // circle to the middle link's reach, three middle links and 60-degree
+    // carries round the bar from every start, each contact that rolls
+    // 10.5 mm along its face (2 r_f and 0.5 mm) also moves at least 0.8
+    // mm along the bar, half of them over 2.5 mm: a regrasp's travel, which
+    // differs between the pinch's two fingers and shears the bar.
+    let base = StanfordJplPalmLayout::default();
+    let r_f = base.dimensions.fingertip_radius;
+    let radius = 0.5 * base.bar_across_flats + r_f;
+    let needed = 2.0 * r_f + 0.0005;
+    let mut travels = Vec::new();
+    let mut carries = 0;
+    for middle in [0.05_f32, 0.07, 0.1] {
+        for mm in (26..=(25 + (middle * 1000.0) as i32)).step_by(2) {
+            let mut layout = base;
+            layout.dimensions.middle_length = middle;
+            layout.mount_offset = mm as f32 * 1e-3;
+            let Ok(hand) = layout.hand() else { continue };
+            // The thumb: joint 1 at (0, -mount_offset), above the bar.
+            let thumb = &hand.fingers[0];
+            for start in (0..360).step_by(6) {
+                let mut posed = Vec::new();
+                for step in 0..=30 {
+                    let a = (start as f32 + 2.0 * step as f32).to_radians();
+                    let point = Vector3::new(a.cos(), a.sin(), 0.0) * radius;
+                    let Ok((q, tip)) = thumb.posture_along_joint_1(&point, ElbowBranch::Extended)
+                    else {
+                        break;
+                    };
+                    let k = thumb.kinematics(&q).unwrap();
+                    // The posture: the tip over the point, the distal link
+                    // along the bar, its turn about it joint 1's.
+                    assert!((tip.xy() - point.xy()).norm() < 1e-5, "{tip} {point}");
+                    assert!((k.distal_direction - -Vector3::z()).norm() < 1e-4);
+                    posed.push((a, k.pad_direction, tip.z));
+                }
+                if posed.len() < 31 {
+                    continue;
+                }
+                carries += 1;
+                let (mut rolled, mut low, mut high) = (0.0, f32::INFINITY, f32::NEG_INFINITY);
+                for pair in posed.windows(2) {
+                    let spin = turn_about_z(&pair[0].1, &pair[1].1);
+                    rolled += r_f * ((pair[1].0 - pair[0].0) - spin);
+                    low = low.min(pair[1].2);
+                    high = high.max(pair[1].2);
+                }
+                low = low.min(posed[0].2);
+                high = high.max(posed[0].2);
+                if rolled.abs() >= needed {
+                    travels.push(high - low);
+                }
+            }
+        }
+    }
+    assert!(carries > 1000, "{carries}");
+    travels.sort_by(f32::total_cmp);
+    let (least, median) = (travels[0], travels[travels.len() / 2]);
+    assert!(
+        (0.0008..0.002).contains(&least) && median > 0.0025,
+        "travel along the bar: least {least} m, median {median} m of {} rolling carries",
+        travels.len()
+    );
+}

@@ -37,7 +37,11 @@
 //! own side, and no joint angles put a fingertip on a face across the bar
 //! (`tests/palm_hand.rs`, `no_finger_reaches_a_face_across_the_bar`), so
 //! the paper gait's role cycle, in which every finger takes every face of
-//! the held pair in turn, cannot run on it.
+//! the held pair in turn, cannot run on it. Other mounts would not be
+//! enough: the cycle needs the pinch's contacts to roll along their faces,
+//! and a fingertip of this finger lying along the bar rolls only if its
+//! distance from joint 1's axis changes, which moves it along the bar
+//! (`a_line_contact_that_rolls_along_its_face_moves_along_the_bar`).
 
 use core::f32::consts::PI;
 
