@@ -47,12 +47,14 @@
 mod checked;
 mod error;
 mod fast_tick;
+mod sampling;
 mod sensing;
 mod servo;
 mod setpoint;
 
 pub use checked::CheckedSetpoints;
 pub use error::{ForceServoSetupError, ServoConfigError, ServoError, ServoErrorKind};
+pub use sampling::SampledAxis;
 pub use sensing::{ContactLocation, ObjectEstimate};
 pub use servo::{FingerOutput, ForceServo, HandInput, HandOutput, HandPose, ServoConfig};
 pub use setpoint::{DampingReference, DistalHold, FingerSetpoint, Origin};
