@@ -1,19 +1,16 @@
 //! The slowest servo rate the paper gait survives is the sampled servo's
-//! (twirl-servo's `SampledAxis`): its stiffest hold, the pivot's 800 N/m
-//! (`PaperConfig::hold_stiffness_n_per_m`), needs damping above `k T / 2`
-//! and below `2 m / T`, m the fingertip's mass in its lightest direction.
-//! With the default 2 N s/m that is a period under 2 b / k = 5 ms (200
-//! Hz); more damping widens it until `T = 2 sqrt(m / k)`, about 8 ms here,
-//! and nothing holds beyond (README, "The paper's rates").
+//! (twirl-servo's `SampledAxis`): a stiffness k held for a period T on a
+//! fingertip of mass m needs damping above `k T / 2` and below `2 m / T`,
+//! and no damping at all once `T > 2 sqrt(m / k)`. The paper gait's
+//! stiffest hold of the pinch is the pivot's 800 N/m
+//! (`PaperConfig::hold_stiffness_n_per_m`), with 5 N s/m of damping
+//! (`gait.paper.damping_ns_per_m`); the stand-in's fingertip weighs a dozen
+//! grams in its lightest direction (sim README, "The paper's rates").
 
-use twirl_servo::force_servo::SampledAxis;
 use twirl_sim::{GaitSettings, Mode, Summary};
 
 mod support;
 use support::{paper_scene, paper_simulation_with};
-
-/// The pivot's hold stiffness, N/m (the paper gait's default).
-const HOLD_N_PER_M: f32 = 800.0;
 
 /// The default twirl with the servo's damping `damping` (N s/m) and the
 /// controller ticking at `rate_hz`, up to `regrasps` regrasps or `seconds`.
@@ -24,37 +21,45 @@ fn twirl_at(rate_hz: f32, damping: f32, seconds: f64, regrasps: usize) -> Summar
     paper_simulation_with(&config, 0.05, &gait, 1.0 / rate_hz).run(seconds, regrasps)
 }
 
-#[test]
-fn below_the_holds_damping_bound_the_bar_is_lost() {
-    // 175 Hz: k T / 2 = 2.3 N s/m, past the default 2.
-    let axis = SampledAxis {
-        stiffness_n_per_m: HOLD_N_PER_M,
-        damping_ns_per_m: 2.0,
-        mass_kg: 0.014,
-    };
-    assert!(!axis.is_stable(1.0 / 175.0).unwrap());
-    let s = twirl_at(175.0, 2.0, 3.0, 2);
-    assert!(s.failure.is_some() && s.regrasps.is_empty(), "{s:?}");
-    assert!(s.failure.as_ref().unwrap().time_s < 1.5, "{s:?}");
-    // At 250 Hz (4 ms) the default is inside and the regrasp completes.
-    assert!(axis.is_stable(1.0 / 250.0).unwrap());
-    let s = twirl_at(250.0, 2.0, 2.5, 1);
-    assert!(s.failure.is_none() && s.regrasps.len() == 1, "{s:?}");
+/// The run was ended by a failure before its first regrasp, within
+/// `seconds`.
+fn lost(s: &Summary, seconds: f64) -> bool {
+    s.regrasps.is_empty() && s.failure.as_ref().is_some_and(|f| f.time_s < seconds)
+}
+
+/// The run completed `regrasps` with no failure.
+fn held(s: &Summary, regrasps: usize) -> bool {
+    s.failure.is_none() && s.regrasps.len() == regrasps
 }
 
 #[test]
-fn more_damping_buys_a_slower_servo_until_the_mass_bound() {
-    // 175 Hz with 3.5 N s/m: above k T / 2, below 2 m / T for a fingertip
-    // of 14 g or more.
+fn the_default_damping_outruns_the_fingertips_mass_below_175_hz() {
+    // 5 N s/m against 2 m / T: 5.6 at 200 Hz for 14 g, 3.6 at 150 Hz
+    // for 12 g.
+    let s = twirl_at(200.0, 5.0, 2.5, 1);
+    assert!(held(&s, 1), "{s:?}");
+    let s = twirl_at(150.0, 5.0, 2.5, 1);
+    assert!(lost(&s, 0.5), "{s:?}");
+    // Less damping brings 150 Hz back.
+    let s = twirl_at(150.0, 3.5, 2.5, 1);
+    assert!(held(&s, 1), "{s:?}");
+}
+
+#[test]
+fn too_little_damping_for_the_hold_is_lost_too() {
+    // 175 Hz: k T / 2 = 2.3 N s/m, above 2; 3.5 is inside.
+    let s = twirl_at(175.0, 2.0, 3.0, 2);
+    assert!(lost(&s, 1.5), "{s:?}");
     let s = twirl_at(175.0, 3.5, 5.0, 2);
-    assert!(s.failure.is_none() && s.regrasps.len() == 2, "{s:?}");
-    // 125 Hz (8 ms): no damping from 1.5 to 5 N s/m holds, as the window
-    // closes at 2 sqrt(m / k) = 8.4 ms for 14 g.
-    for damping in [1.5, 3.0, 5.0] {
+    assert!(held(&s, 2), "{s:?}");
+}
+
+#[test]
+fn past_the_window_no_damping_holds() {
+    // 125 Hz (8 ms): k T / 2 = 3.2 N s/m, and 2 sqrt(m / k) = 7.7 ms for
+    // 12 g.
+    for damping in [1.5, 3.25, 3.75, 5.0] {
         let s = twirl_at(125.0, damping, 2.0, 1);
-        assert!(
-            s.failure.is_some() && s.regrasps.is_empty(),
-            "{damping}: {s:?}"
-        );
+        assert!(lost(&s, 0.5), "{damping}: {s:?}");
     }
 }
