@@ -4,10 +4,12 @@
 //! and no damping at all once `T > 2 sqrt(m / k)`. The paper gait's
 //! stiffest hold of the pinch is the pivot's 800 N/m
 //! (`PaperConfig::hold_stiffness_n_per_m`), with 5 N s/m of damping
-//! (`gait.paper.damping_ns_per_m`); the stand-in's fingertip weighs a dozen
-//! grams in its lightest direction (sim README, "The paper's rates").
+//! (`gait.paper.damping_ns_per_m`); the stand-in's fingertip weighs 10-17
+//! g in its lightest direction (`Scene::lightest_fingertip_masses_kg`; sim
+//! README, "The paper's rates").
 
-use twirl_sim::{GaitSettings, Mode, Summary};
+use twirl_servo::force_servo::SampledAxis;
+use twirl_sim::{GaitSettings, Mode, Scene, Summary};
 
 mod support;
 use support::{paper_scene, paper_simulation_with};
@@ -56,10 +58,48 @@ fn too_little_damping_for_the_hold_is_lost_too() {
 
 #[test]
 fn past_the_window_no_damping_holds() {
-    // 125 Hz (8 ms): k T / 2 = 3.2 N s/m, and 2 sqrt(m / k) = 7.7 ms for
-    // 12 g.
+    // 125 Hz (8 ms): k T / 2 = 3.2 N s/m, and 2 sqrt(m / k) = 7.2 ms for
+    // the lightest fingertip.
     for damping in [1.5, 3.25, 3.75, 5.0] {
         let s = twirl_at(125.0, damping, 2.0, 1);
         assert!(lost(&s, 0.5), "{damping}: {s:?}");
     }
+}
+
+#[test]
+fn the_window_closes_where_the_lightest_fingertip_puts_it() {
+    let mut scene = Scene::new(&paper_scene(Mode::Planar)).unwrap();
+    assert!(scene.lightest_fingertip_masses_kg().is_none());
+    scene.step();
+    let masses = scene.lightest_fingertip_masses_kg().unwrap();
+    // The distal link's 10 g and the joint armature, seen at the tip.
+    for m in masses {
+        assert!((0.008..0.02).contains(&m), "{masses:?}");
+    }
+    let lightest = masses.into_iter().fold(f32::INFINITY, f32::min);
+    let axis = SampledAxis {
+        stiffness_n_per_m: 800.0,
+        damping_ns_per_m: 5.0,
+        mass_kg: lightest,
+    };
+    // 3.5 N s/m held at 150 Hz and nothing at 125 Hz: the window closes
+    // between their periods.
+    let closes = axis.period_limit_s().unwrap();
+    assert!(
+        (1.0 / 150.0..1.0 / 125.0).contains(&closes),
+        "{closes} s for {lightest} kg"
+    );
+    // Heavier joints move it out: a hundred times the armature makes the
+    // lightest fingertip over five times heavier, the window's end over
+    // twice as long.
+    let mut config = paper_scene(Mode::Planar);
+    config.hand.joint_armature_kgm2 *= 100.0;
+    let mut heavy = Scene::new(&config).unwrap();
+    heavy.step();
+    let heavy_lightest = heavy
+        .lightest_fingertip_masses_kg()
+        .unwrap()
+        .into_iter()
+        .fold(f32::INFINITY, f32::min);
+    assert!(heavy_lightest > 5.0 * lightest, "{heavy_lightest}");
 }

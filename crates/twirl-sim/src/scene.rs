@@ -251,6 +251,32 @@ impl Scene {
         self.joint_sensors.as_ref()
     }
 
+    /// Each finger's fingertip mass in its lightest direction, kg: the
+    /// servo point's Cartesian inertia `(J M^-1 J^T)^-1` at the true joint
+    /// angles, M the joint-space inertia rapier last stepped with (links,
+    /// armature, dt times the joint damping), its smallest eigenvalue over
+    /// the directions the finger can move its tip in. `None` before the
+    /// first step. The sampled servo's window needs this mass
+    /// (twirl-servo's `SampledAxis`; `tests/sim_rates.rs`).
+    pub fn lightest_fingertip_masses_kg(&self) -> Option<[f32; 3]> {
+        let q = self.true_joint_state().angles;
+        let mut masses = [0.0; 3];
+        for (f, mass) in masses.iter_mut().enumerate() {
+            let inverse = self.engine.inverse_joint_inertia(f)?;
+            let j = self.setup.geometry.fingers[f]
+                .kinematics(&q[f])
+                .ok()?
+                .jacobian;
+            let mobility = j * inverse * j.transpose();
+            let largest = mobility.symmetric_eigenvalues().max();
+            if !(largest.is_finite() && largest > 0.0) {
+                return None;
+            }
+            *mass = 1.0 / largest;
+        }
+        Some(masses)
+    }
+
     /// World position of finger `f`'s nominal fingertip point (ground
     /// truth from rapier's link pose).
     pub fn tip_position(&self, f: usize) -> Vector3<f32> {

@@ -21,7 +21,7 @@ pub(crate) mod planar;
 pub(crate) mod spatial;
 mod tip_cover;
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use crate::config::SimConfig;
 use crate::config_error::ConfigError;
@@ -84,6 +84,45 @@ macro_rules! pose_finger {
     }};
 }
 pub(crate) use pose_finger;
+
+/// The inverse of a finger's joint-space inertia as rapier last solved with
+/// it (links, armature and dt times the joint damping: the multibody's
+/// augmented mass), 1/(kg m^2), in twirl-core's joint order and sense
+/// (`$signs`: each joint's engine sense); `None` before the first step or
+/// for a chain other than three free joints. The same calls on either
+/// rapier's types.
+macro_rules! inverse_joint_inertia {
+    ($world:expr, $joints:expr, $signs:expr) => {{
+        let world = &$world;
+        let joints: &[_; 3] = $joints;
+        let signs: [f32; 3] = $signs;
+        (|| {
+            let (mb, _) = world.multibody_joints.get(joints[0])?;
+            let lu = mb.inv_augmented_mass();
+            if mb.ndofs() != 3 || lu.l().nrows() != 3 {
+                return None;
+            }
+            let mut ids = [0_usize; 3];
+            for (id, handle) in ids.iter_mut().zip(joints) {
+                let (_, link) = world.multibody_joints.get(*handle)?;
+                *id = mb.link(link)?.assembly_id();
+            }
+            let mut inverse = nalgebra::Matrix3::zeros();
+            for c in 0..3 {
+                let mut column = nalgebra::DVector::<f32>::zeros(3);
+                column[ids[c]] = 1.0;
+                if !lu.solve_mut(&mut column) {
+                    return None;
+                }
+                for r in 0..3 {
+                    inverse[(r, c)] = column[ids[r]] * signs[r] * signs[c];
+                }
+            }
+            Some(inverse)
+        })()
+    }};
+}
+pub(crate) use inverse_joint_inertia;
 
 /// Contact impulses on the bar from one finger's colliders over the last
 /// step, summed over contact points, world frame.
@@ -194,6 +233,15 @@ impl Engine {
         match self {
             Engine::Spatial(w) => w.contact_impulses(f),
             Engine::Planar(w) => w.contact_impulses(f),
+        }
+    }
+
+    /// Finger `f`'s inverse joint-space inertia as the last step solved
+    /// with it ([`inverse_joint_inertia`]); `None` before the first step.
+    pub fn inverse_joint_inertia(&self, f: usize) -> Option<Matrix3<f32>> {
+        match self {
+            Engine::Spatial(w) => w.inverse_joint_inertia(f),
+            Engine::Planar(w) => w.inverse_joint_inertia(f),
         }
     }
 

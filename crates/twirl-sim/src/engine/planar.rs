@@ -178,6 +178,11 @@ impl PlanarWorld {
         (q, qd)
     }
 
+    pub fn inverse_joint_inertia(&self, f: usize) -> Option<nalgebra::Matrix3<f32>> {
+        let finger = self.fingers.get(f)?;
+        super::inverse_joint_inertia!(self.world, &finger.joints, finger.signs)
+    }
+
     pub fn link_pose(&self, f: usize, j: usize) -> Option<Isometry3<f32>> {
         let finger = self.fingers.get(f)?;
         let body = self.world.bodies.get(*finger.links.get(j)?)?;

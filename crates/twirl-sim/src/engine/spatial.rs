@@ -156,6 +156,11 @@ impl SpatialWorld {
         (q, qd)
     }
 
+    pub fn inverse_joint_inertia(&self, f: usize) -> Option<nalgebra::Matrix3<f32>> {
+        let finger = self.fingers.get(f)?;
+        super::inverse_joint_inertia!(self.world, &finger.joints, [1.0; 3])
+    }
+
     pub fn link_pose(&self, f: usize, j: usize) -> Option<Isometry3<f32>> {
         let body = self.world.bodies.get(*self.fingers.get(f)?.links.get(j)?)?;
         Some(pose_to_na(body.position()))
