@@ -380,3 +380,28 @@ fn the_shake_is_the_dampings_not_the_servo_rates() {
     let slide = other_fingers_slide(2.0, 1e-3, 1e-3, 3);
     assert!(slide < 0.1e-3, "2 N s/m: the others slid {slide} m");
 }
+
+#[test]
+fn at_the_papers_pace_the_same_regrasps_take_five_times_longer() {
+    // `gait.paper.pace` 8 / 1.5 (what `--preset paper` sets): every phase
+    // taken 5.33 times slower, the regrasps as before, each about 8 s as
+    // the paper's were.
+    let config = paper_scene(Mode::Planar);
+    let quick = twirl(&config, 5.0, 2);
+    let mut gait = GaitSettings::default();
+    gait.paper.pace = 8.0 / 1.5;
+    let slow = paper_simulation_with(&config, 0.05, &gait, 1e-3).run(25.0, 2);
+    assert!(
+        slow.failure.is_none() && slow.regrasps.len() == 2,
+        "{slow:?}"
+    );
+    for (q, s) in quick.regrasps.iter().zip(&slow.regrasps) {
+        assert_paper_regrasp(s, 6.0);
+        assert_the_pushers_slip_follows_eq_13(s);
+        let (tq, ts) = (q.end_s - q.start_s, s.end_s - s.start_s);
+        assert!((6.0..9.0).contains(&ts), "{ts} s");
+        // The slip ends when the bar stops, which the pace does not slow.
+        assert!((4.0..6.0).contains(&(ts / tq)), "{ts} s against {tq} s");
+        assert!((s.rotation_deg - q.rotation_deg).abs() < 2.0, "{q:?} {s:?}");
+    }
+}

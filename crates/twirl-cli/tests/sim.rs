@@ -446,24 +446,28 @@ fn a_roller_end_off_the_faces_is_refused_by_its_name() {
     assert!(!dir.join("run.mcap").exists());
 }
 
-#[test]
-fn an_approach_clearance_that_is_not_outside_the_face_is_refused_by_its_name() {
-    let dir = scratch("sim-cli", "approach");
+/// `twirl sim` refuses each of `values` for the `[gait.paper]` field
+/// `field`, naming it as "must be finite and > 0", and writes no log.
+fn refuses_every_value_of_a_paper_field(field: &str, values: &[&str]) {
+    let dir = scratch("sim-cli", field);
     let out = path_in(&dir, "run.mcap");
-    for value in ["0.0", "-1.0", "nan"] {
-        let config = dir.join("approach.toml");
-        std::fs::write(
-            &config,
-            format!("[gait.paper]\napproach_clearance_radii = {value}\n"),
-        )
-        .unwrap();
+    for value in values {
+        let config = dir.join("paper.toml");
+        std::fs::write(&config, format!("[gait.paper]\n{field} = {value}\n")).unwrap();
         refused(
             &["sim", "--config", config.to_str().unwrap(), "--out", &out],
-            &[
-                "gait.paper.approach_clearance_radii",
-                "must be finite and > 0",
-            ],
+            &[&format!("gait.paper.{field}"), "must be finite and > 0"],
         );
     }
     assert!(!dir.join("run.mcap").exists());
+}
+
+#[test]
+fn a_pace_that_is_not_a_slowdown_is_refused_by_its_name() {
+    refuses_every_value_of_a_paper_field("pace", &["0.0", "-2.0", "inf"]);
+}
+
+#[test]
+fn an_approach_clearance_that_is_not_outside_the_face_is_refused_by_its_name() {
+    refuses_every_value_of_a_paper_field("approach_clearance_radii", &["0.0", "-1.0", "nan"]);
 }

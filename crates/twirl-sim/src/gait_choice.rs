@@ -114,6 +114,12 @@ pub struct PaperSettings {
     pub nominal_mu: f32,
     /// Damping of every set point (eq 19's k_v), N s/m.
     pub damping_ns_per_m: f32,
+    /// How many times slower than the design the gait runs (> 0): every
+    /// phase's duration times this, the speeds and rates that end them
+    /// divided by it ([`PaperConfig::slowed`]); `roll_time_s` is the
+    /// duration before it. 1: about 1.5 s a regrasp; the paper's 8 s is
+    /// 5.33 (`twirl sim --preset paper` sets it).
+    pub pace: f32,
 }
 
 impl PaperSettings {
@@ -161,6 +167,7 @@ impl Default for PaperSettings {
             home_learning: c.home_learning,
             nominal_mu: c.nominal_mu,
             damping_ns_per_m: c.damping_ns_per_m,
+            pace: 1.0,
         }
     }
 }
@@ -416,6 +423,9 @@ pub fn paper_config(
         pivot_offset_m: pivot_offset(scene),
         ..defaults
     };
+    let paper = paper.slowed(settings.pace).map_err(|_| {
+        ConfigError::new("gait.paper.pace", settings.pace, "must be finite and > 0")
+    })?;
     paper.validate().map_err(|e| gait_error(&e))?;
     Ok(paper)
 }

@@ -748,6 +748,9 @@ mod tests {
         let scale = 8.0 / 1.5;
         assert!((c.run.duration_s - plain.run.duration_s * scale).abs() < 1e-9);
         assert!((c.failure.jam_time_s - plain.failure.jam_time_s * scale).abs() < 1e-9);
+        // And the gait taken at that pace.
+        assert_eq!(plain.gait.paper.pace, 1.0);
+        assert!((f64::from(c.gait.paper.pace) - scale).abs() < 1e-6);
         let c = config(&["--preset", "paper", "--duration", "40"]).unwrap();
         assert_eq!(c.run.duration_s, 40.0);
         let c = config(&["--preset", "paper", "--servo-rate", "250", "--tendons"]).unwrap();

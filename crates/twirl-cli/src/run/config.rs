@@ -219,6 +219,13 @@ impl RunConfig {
                 p.home_learning
             ));
         }
+        if !(p.pace.is_finite() && p.pace > 0.0) {
+            return Err(format!(
+                "gait.paper.pace = {}: must be finite and > 0 (how many times slower than the \
+                 design the gait runs)",
+                p.pace
+            ));
+        }
         if !(p.approach_clearance_radii.is_finite() && p.approach_clearance_radii > 0.0) {
             return Err(format!(
                 "gait.paper.approach_clearance_radii = {}: must be finite and > 0 (fingertip \
@@ -543,6 +550,12 @@ const FIELD_DOCS: &[(&str, &str)] = &[
         "gait.paper.approach_clearance_radii",
         "Where the travelling finger's path ends outside the landing face, in fingertip radii \
          (it comes down from there beside the roller).",
+    ),
+    (
+        "gait.paper.pace",
+        "How many times slower than the design the gait runs: every phase's duration times this \
+         (roll_time_s before it), the speeds and rates that end them divided by it; 1 is about \
+         1.5 s a regrasp, 5.33 the paper's 8 s (--preset paper).",
     ),
     (
         "gait.paper.roll_time_s",

@@ -62,15 +62,16 @@ pub const PAPER_TENDON_GAIN_MARGIN: f32 = 2.0;
 /// the tendon model is on, tendon servo 100 Hz); the tension servo's `kp` at half its
 /// stability limit at that period with these motors, and no derivative term (the limit is
 /// derived without one; at 10 ms the default `kd_s` would weigh 1 % of `kp`); and the
-/// run's duration and jam time scaled from the simulator's pace to the paper's
-/// ([`PAPER_REGRASP_S`] / [`DEFAULT_REGRASP_S`]), since at the paper's rates the run is
-/// meant to be allowed the paper's time. Fields a file gave are overridden, like a flag's.
+/// run's duration and jam time, and the paper gait itself (`gait.paper.pace`), scaled from
+/// the simulator's pace to the paper's ([`PAPER_REGRASP_S`] / [`DEFAULT_REGRASP_S`]), since
+/// at the paper's rates the run is meant to take the paper's time. Fields a file gave are overridden, like a flag's.
 pub fn apply_paper_preset(config: &mut RunConfig) -> Result<(), RunError> {
     let (servo_hz, tendon_hz) = paper_rates_hz();
     config.run.servo_rate_hz = servo_hz;
     let scale = PAPER_REGRASP_S / DEFAULT_REGRASP_S;
     config.run.duration_s *= scale;
     config.failure.jam_time_s *= scale;
+    config.gait.paper.pace = scale as f32;
     if let Some(tendons) = &mut config.sim.hand.tendons {
         tendons.servo_period_s = (1.0 / tendon_hz) as f32;
         let limit = tendons.stability_limit_kp().ok_or_else(|| {

@@ -306,6 +306,41 @@ impl PaperConfig {
         (0.0021 - 2.0 * (0.005 - fingertip_radius_m)).clamp(0.0005, 0.0024)
     }
 
+    /// The same gait `pace` times slower: each phase's duration (the
+    /// command ramps, lift, roll, landing bounds, disturbance ramp, slip
+    /// settle and guard) multiplied by `pace`, and the speed, turn rate and
+    /// feedback gain that end or steer them divided by it, so every
+    /// motion's path is the same, taken slower. Forces, stiffnesses and
+    /// damping are unchanged. The paper ran about 8 s a regrasp; this
+    /// design takes about 1.5 s (the umbrella's `tests/sim_paper.rs` runs it
+    /// at the paper's pace).
+    ///
+    /// # Errors
+    /// `pace` not finite and > 0 (field "pace").
+    pub fn slowed(mut self, pace: f32) -> Result<Self, GaitError> {
+        refuse_config_if(!(pace.is_finite() && pace > 0.0), "pace", pace)?;
+        for duration in [
+            &mut self.ramp_time_s,
+            &mut self.lift_time_s,
+            &mut self.roll_time_s,
+            &mut self.land_min_time_s,
+            &mut self.land_max_time_s,
+            &mut self.disturbance_ramp_s,
+            &mut self.slip_settle_s,
+            &mut self.slip_max_time_s,
+        ] {
+            *duration *= pace;
+        }
+        for rate in [
+            &mut self.settle_speed_m_per_s,
+            &mut self.slip_stop_rate_rad_per_s,
+            &mut self.centre_gain_per_s,
+        ] {
+            *rate /= pace;
+        }
+        Ok(self)
+    }
+
     /// The distance between the fingertip lines of the two pinched faces:
     /// W + 2 r_f, m.
     pub(super) fn tip_width_m(&self) -> f32 {

@@ -256,3 +256,29 @@ fn the_rollers_end_follows_the_fingertip_within_its_reach() {
     assert_eq!(at(0.002), 0.0005);
     assert_eq!(at(0.007), 0.0024);
 }
+
+#[test]
+fn a_slowed_gait_takes_each_phase_longer_with_the_same_forces() {
+    let d = PaperConfig::default();
+    let slow = d.slowed(4.0).unwrap();
+    assert_eq!(slow.roll_time_s, 4.0 * d.roll_time_s);
+    assert_eq!(slow.lift_time_s, 4.0 * d.lift_time_s);
+    assert_eq!(slow.slip_max_time_s, 4.0 * d.slip_max_time_s);
+    assert_eq!(
+        slow.slip_stop_rate_rad_per_s,
+        d.slip_stop_rate_rad_per_s / 4.0
+    );
+    assert_eq!(slow.settle_speed_m_per_s, d.settle_speed_m_per_s / 4.0);
+    assert_eq!(slow.centre_gain_per_s, d.centre_gain_per_s / 4.0);
+    assert_eq!(slow.push_force_n, d.push_force_n);
+    assert_eq!(slow.hold_stiffness_n_per_m, d.hold_stiffness_n_per_m);
+    assert_eq!(slow.damping_ns_per_m, d.damping_ns_per_m);
+    assert!(slow.validate().is_ok());
+    assert_eq!(d.slowed(1.0).unwrap(), d);
+    for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        assert!(
+            matches!(d.slowed(bad), Err(GaitError::Config { field: "pace", .. })),
+            "{bad}"
+        );
+    }
+}
