@@ -259,15 +259,13 @@ fn a_line_contact_that_rolls_along_its_face_moves_along_the_bar() {
                     continue;
                 }
                 carries += 1;
-                let (mut rolled, mut low, mut high) = (0.0, f32::INFINITY, f32::NEG_INFINITY);
-                for pair in posed.windows(2) {
-                    let spin = turn_about_z(&pair[0].1, &pair[1].1);
-                    rolled += r_f * ((pair[1].0 - pair[0].0) - spin);
-                    low = low.min(pair[1].2);
-                    high = high.max(pair[1].2);
-                }
-                low = low.min(posed[0].2);
-                high = high.max(posed[0].2);
+                let rolled: f32 = posed
+                    .windows(2)
+                    .map(|w| r_f * ((w[1].0 - w[0].0) - turn_about_z(&w[0].1, &w[1].1)))
+                    .sum();
+                let heights = posed.iter().map(|p| p.2);
+                let low = heights.clone().fold(f32::INFINITY, f32::min);
+                let high = heights.fold(f32::NEG_INFINITY, f32::max);
                 if rolled.abs() >= needed {
                     travels.push(high - low);
                 }

@@ -64,7 +64,8 @@ pub const PAPER_TENDON_GAIN_MARGIN: f32 = 2.0;
 /// derived without one; at 10 ms the default `kd_s` would weigh 1 % of `kp`); and the
 /// run's duration and jam time, and the paper gait itself (`gait.paper.pace`), scaled from
 /// the simulator's pace to the paper's ([`PAPER_REGRASP_S`] / [`DEFAULT_REGRASP_S`]), since
-/// at the paper's rates the run is meant to take the paper's time. Fields a file gave are overridden, like a flag's.
+/// at the paper's rates the run is meant to take the paper's time. Fields a file gave are
+/// overridden, like a flag's.
 pub fn apply_paper_preset(config: &mut RunConfig) -> Result<(), RunError> {
     let (servo_hz, tendon_hz) = paper_rates_hz();
     config.run.servo_rate_hz = servo_hz;
